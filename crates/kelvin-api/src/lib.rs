@@ -1,0 +1,15 @@
+//! Shared ground of kelvin: physical constants, small numerical kernels, the composition type
+//! and the traits (`Eos`, `Opacity`) through which the solver talks to the microphysics.
+//!
+//! Everything here is cgs; logarithms are natural (`ln_`) unless named `log10_`.
+#![deny(missing_docs)]
+
+pub mod composition;
+pub mod constants;
+pub mod eos;
+pub mod math;
+pub mod opacity;
+
+pub use composition::{Composition, CompositionError};
+pub use eos::{Dpt, Eos, EosError, EosState};
+pub use opacity::{KapError, KapState, Opacity};

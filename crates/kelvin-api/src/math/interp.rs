@@ -1,0 +1,351 @@
+//! Piecewise-cubic Hermite interpolation in one and two dimensions, with derivatives.
+//!
+//! Node slopes come from the three-point (parabolic) finite-difference formula on a
+//! non-uniform grid, one-sided at edges and next to missing values. The interpolant is C¹:
+//! value and first derivatives are continuous across cells, which is what a Newton solver
+//! differentiating through a table needs. In 2-D it is the tensor-product (bicubic) Hermite
+//! form with cross-derivatives from the same formula. Missing table entries are NaN; a cell
+//! touching one is reported as outside the table.
+
+use thiserror::Error;
+
+/// Errors building an interpolant.
+#[derive(Debug, Clone, Error, PartialEq)]
+#[non_exhaustive]
+pub enum InterpError {
+    /// An axis has fewer than two points, is not strictly increasing or is not finite.
+    #[error("axis is not a strictly increasing list of at least two finite points (at index {index})")]
+    BadAxis {
+        /// First offending index.
+        index: usize,
+    },
+    /// The value array does not match the axes.
+    #[error("expected {expected} values, got {got}")]
+    Shape {
+        /// nx · ny.
+        expected: usize,
+        /// Length given.
+        got: usize,
+    },
+}
+
+/// A strictly increasing grid axis with O(1) lookup when uniform.
+#[derive(Debug, Clone, PartialEq)]
+pub struct Axis {
+    pts: Vec<f64>,
+    /// (first point, 1/spacing) when the spacing is uniform to 1e-9 relative.
+    uniform: Option<(f64, f64)>,
+}
+
+impl Axis {
+    /// Builds an axis from strictly increasing finite points.
+    pub fn new(pts: Vec<f64>) -> Result<Self, InterpError> {
+        if pts.len() < 2 {
+            return Err(InterpError::BadAxis { index: pts.len() });
+        }
+        for (i, w) in pts.windows(2).enumerate() {
+            if !(w[0].is_finite() && w[1].is_finite() && w[1] > w[0]) {
+                return Err(InterpError::BadAxis { index: i + 1 });
+            }
+        }
+        let h = pts[1] - pts[0];
+        let uniform = pts
+            .windows(2)
+            .all(|w| ((w[1] - w[0]) - h).abs() <= 1e-9 * h.abs().max(1.0))
+            .then(|| (pts[0], 1.0 / h));
+        Ok(Self { pts, uniform })
+    }
+
+    /// The points.
+    pub fn points(&self) -> &[f64] {
+        &self.pts
+    }
+
+    /// Number of points.
+    pub fn len(&self) -> usize {
+        self.pts.len()
+    }
+
+    /// Always false: an axis has at least two points.
+    pub fn is_empty(&self) -> bool {
+        false
+    }
+
+    /// First point.
+    pub fn min(&self) -> f64 {
+        self.pts[0]
+    }
+
+    /// Last point.
+    pub fn max(&self) -> f64 {
+        self.pts[self.pts.len() - 1]
+    }
+
+    /// The cell `i` with `pts[i] ≤ x ≤ pts[i+1]` and the fractional position in it, or `None`
+    /// outside the axis (or for NaN).
+    #[inline]
+    pub fn locate(&self, x: f64) -> Option<(usize, f64)> {
+        let n = self.pts.len();
+        if !(x >= self.pts[0] && x <= self.pts[n - 1]) {
+            return None;
+        }
+        let i = match self.uniform {
+            Some((x0, inv_h)) => (((x - x0) * inv_h) as usize).min(n - 2),
+            None => self.pts.partition_point(|&p| p <= x).clamp(1, n - 1) - 1,
+        };
+        let h = self.pts[i + 1] - self.pts[i];
+        Some((i, (x - self.pts[i]) / h))
+    }
+
+    /// Width of cell `i`.
+    #[inline]
+    fn width(&self, i: usize) -> f64 {
+        self.pts[i + 1] - self.pts[i]
+    }
+}
+
+/// Node slopes of samples `f` on `x`: three-point formula inside, one-sided at edges and next
+/// to NaN neighbours; NaN where `f` itself is NaN or isolated.
+fn node_slopes(x: &[f64], f: &[f64]) -> Vec<f64> {
+    let n = x.len();
+    (0..n)
+        .map(|i| {
+            if f[i].is_nan() {
+                return f64::NAN;
+            }
+            let left = (i > 0 && !f[i - 1].is_nan()).then(|| i - 1);
+            let right = (i + 1 < n && !f[i + 1].is_nan()).then_some(i + 1);
+            match (left, right) {
+                (Some(l), Some(r)) => {
+                    let h0 = x[i] - x[l];
+                    let h1 = x[r] - x[i];
+                    (h0 * h0 * f[r] - h1 * h1 * f[l] + (h1 * h1 - h0 * h0) * f[i])
+                        / (h0 * h1 * (h0 + h1))
+                }
+                (Some(l), None) => (f[i] - f[l]) / (x[i] - x[l]),
+                (None, Some(r)) => (f[r] - f[i]) / (x[r] - x[i]),
+                (None, None) => f64::NAN,
+            }
+        })
+        .collect()
+}
+
+/// Cubic Hermite basis at `t` ∈ [0, 1] for a cell of width `h`: returns the value and the
+/// x-derivative of `f0, m0, f1, m1` combined.
+#[inline]
+fn hermite(t: f64, h: f64, f0: f64, m0: f64, f1: f64, m1: f64) -> (f64, f64) {
+    let t2 = t * t;
+    let t3 = t2 * t;
+    let h00 = 2.0 * t3 - 3.0 * t2 + 1.0;
+    let h10 = t3 - 2.0 * t2 + t;
+    let h01 = -2.0 * t3 + 3.0 * t2;
+    let h11 = t3 - t2;
+    let d00 = 6.0 * t2 - 6.0 * t;
+    let d10 = 3.0 * t2 - 4.0 * t + 1.0;
+    let d11 = 3.0 * t2 - 2.0 * t;
+    let v = h00 * f0 + h10 * h * m0 + h01 * f1 + h11 * h * m1;
+    let d = (d00 * (f0 - f1)) / h + d10 * m0 + d11 * m1;
+    (v, d)
+}
+
+/// A 1-D C¹ piecewise-cubic Hermite interpolant.
+#[derive(Debug, Clone, PartialEq)]
+pub struct Hermite1 {
+    axis: Axis,
+    f: Vec<f64>,
+    m: Vec<f64>,
+}
+
+impl Hermite1 {
+    /// Builds the interpolant of `f` sampled on `x` (NaN marks a missing sample).
+    pub fn new(x: Vec<f64>, f: Vec<f64>) -> Result<Self, InterpError> {
+        if f.len() != x.len() {
+            return Err(InterpError::Shape {
+                expected: x.len(),
+                got: f.len(),
+            });
+        }
+        let axis = Axis::new(x)?;
+        let m = node_slopes(axis.points(), &f);
+        Ok(Self { axis, f, m })
+    }
+
+    /// The axis.
+    pub fn axis(&self) -> &Axis {
+        &self.axis
+    }
+
+    /// (value, d/dx) at `x`, or `None` outside the axis or next to a missing sample.
+    #[inline]
+    pub fn eval(&self, x: f64) -> Option<(f64, f64)> {
+        let (i, t) = self.axis.locate(x)?;
+        let (v, d) = hermite(
+            t,
+            self.axis.width(i),
+            self.f[i],
+            self.m[i],
+            self.f[i + 1],
+            self.m[i + 1],
+        );
+        (v.is_finite() && d.is_finite()).then_some((v, d))
+    }
+}
+
+/// A 2-D C¹ bicubic Hermite interpolant on a rectilinear grid; NaN marks missing entries.
+#[derive(Debug, Clone, PartialEq)]
+pub struct Grid2 {
+    ax: Axis,
+    ay: Axis,
+    /// Per node: [f, ∂f/∂x, ∂f/∂y, ∂²f/∂x∂y], row-major with index i·ny + j.
+    node: Vec<[f64; 4]>,
+}
+
+impl Grid2 {
+    /// Builds the interpolant of `values[i * ny + j] = f(x[i], y[j])`.
+    pub fn new(x: Vec<f64>, y: Vec<f64>, values: Vec<f64>) -> Result<Self, InterpError> {
+        let (nx, ny) = (x.len(), y.len());
+        if values.len() != nx * ny {
+            return Err(InterpError::Shape {
+                expected: nx * ny,
+                got: values.len(),
+            });
+        }
+        let ax = Axis::new(x)?;
+        let ay = Axis::new(y)?;
+        let mut fx = vec![f64::NAN; nx * ny];
+        let mut fy = vec![f64::NAN; nx * ny];
+        let mut fxy = vec![f64::NAN; nx * ny];
+        for j in 0..ny {
+            let col: Vec<f64> = (0..nx).map(|i| values[i * ny + j]).collect();
+            for (i, s) in node_slopes(ax.points(), &col).into_iter().enumerate() {
+                fx[i * ny + j] = s;
+            }
+        }
+        for i in 0..nx {
+            let row = &values[i * ny..(i + 1) * ny];
+            for (j, s) in node_slopes(ay.points(), row).into_iter().enumerate() {
+                fy[i * ny + j] = s;
+            }
+            let rowx = &fx[i * ny..(i + 1) * ny];
+            for (j, s) in node_slopes(ay.points(), rowx).into_iter().enumerate() {
+                fxy[i * ny + j] = s;
+            }
+        }
+        // A node whose value exists but whose cross-derivative could not be formed (an
+        // isolated column) gets a zero cross-derivative rather than a hole.
+        let node = (0..nx * ny)
+            .map(|k| {
+                let v = values[k];
+                let c = if v.is_nan() || !fxy[k].is_nan() {
+                    fxy[k]
+                } else {
+                    0.0
+                };
+                [v, fx[k], fy[k], c]
+            })
+            .collect();
+        Ok(Self { ax, ay, node })
+    }
+
+    /// The x axis.
+    pub fn x_axis(&self) -> &Axis {
+        &self.ax
+    }
+
+    /// The y axis.
+    pub fn y_axis(&self) -> &Axis {
+        &self.ay
+    }
+
+    /// The tabulated value at node (i, j) (NaN if missing).
+    pub fn node_value(&self, i: usize, j: usize) -> f64 {
+        self.node[i * self.ay.len() + j][0]
+    }
+
+    /// (f, ∂f/∂x, ∂f/∂y) at (x, y), or `None` outside the grid or in a cell with a
+    /// missing corner.
+    #[inline]
+    pub fn eval(&self, x: f64, y: f64) -> Option<(f64, f64, f64)> {
+        let (i, tx) = self.ax.locate(x)?;
+        let (j, ty) = self.ay.locate(y)?;
+        let ny = self.ay.len();
+        let hx = self.ax.width(i);
+        let hy = self.ay.width(j);
+        // Along y at the two x-nodes: value, ∂y; and ∂x, ∂x∂y.
+        let mut g = [0.0; 2];
+        let mut gy = [0.0; 2];
+        let mut gx = [0.0; 2];
+        let mut gxy = [0.0; 2];
+        for a in 0..2 {
+            let n0 = &self.node[(i + a) * ny + j];
+            let n1 = &self.node[(i + a) * ny + j + 1];
+            let (v, dv) = hermite(ty, hy, n0[0], n0[2], n1[0], n1[2]);
+            let (w, dw) = hermite(ty, hy, n0[1], n0[3], n1[1], n1[3]);
+            g[a] = v;
+            gy[a] = dv;
+            gx[a] = w;
+            gxy[a] = dw;
+        }
+        let (f, dfdx) = hermite(tx, hx, g[0], gx[0], g[1], gx[1]);
+        let (dfdy, _) = hermite(tx, hx, gy[0], gxy[0], gy[1], gxy[1]);
+        (f.is_finite() && dfdx.is_finite() && dfdy.is_finite()).then_some((f, dfdx, dfdy))
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use approx::assert_relative_eq;
+
+    #[test]
+    fn reproduces_nodes_and_cubics_exactly_on_uniform_grids() {
+        // A quadratic is reproduced exactly by the three-point slopes (interior nodes).
+        let x: Vec<f64> = (0..11).map(|i| i as f64 * 0.3).collect();
+        let f: Vec<f64> = x.iter().map(|v| 1.0 + 2.0 * v - 0.5 * v * v).collect();
+        let h = Hermite1::new(x.clone(), f.clone()).unwrap();
+        for (xi, fi) in x.iter().zip(&f) {
+            assert_relative_eq!(h.eval(*xi).unwrap().0, *fi, epsilon = 1e-12);
+        }
+        let (v, d) = h.eval(1.35).unwrap();
+        assert_relative_eq!(v, 1.0 + 2.7 - 0.5 * 1.35 * 1.35, epsilon = 1e-12);
+        assert_relative_eq!(d, 2.0 - 1.35, epsilon = 1e-12);
+        assert!(h.eval(-0.1).is_none());
+        assert!(h.eval(f64::NAN).is_none());
+    }
+
+    #[test]
+    fn bicubic_reproduces_a_biquadratic_and_its_gradient() {
+        let x: Vec<f64> = (0..8).map(|i| i as f64 * 0.5).collect();
+        let y: Vec<f64> = vec![0.0, 0.1, 0.3, 0.6, 1.0, 1.5];
+        let fun = |a: f64, b: f64| 0.3 * a * a + a * b - 2.0 * b * b + b;
+        let vals: Vec<f64> = x
+            .iter()
+            .flat_map(|a| y.iter().map(move |b| fun(*a, *b)))
+            .collect();
+        let g = Grid2::new(x, y, vals).unwrap();
+        let (a, b) = (1.7, 0.45);
+        let (f, fx, fy) = g.eval(a, b).unwrap();
+        assert_relative_eq!(f, fun(a, b), epsilon = 1e-10);
+        assert_relative_eq!(fx, 0.6 * a + b, epsilon = 1e-10);
+        assert_relative_eq!(fy, a - 4.0 * b + 1.0, epsilon = 1e-10);
+    }
+
+    #[test]
+    fn missing_corner_makes_the_cell_unavailable() {
+        let x = vec![0.0, 1.0, 2.0];
+        let y = vec![0.0, 1.0, 2.0];
+        let mut vals = vec![1.0; 9];
+        vals[8] = f64::NAN;
+        let g = Grid2::new(x, y, vals).unwrap();
+        assert!(g.eval(0.5, 0.5).is_some());
+        assert!(g.eval(1.5, 1.5).is_none());
+    }
+
+    #[test]
+    fn bad_axes_are_rejected() {
+        assert!(Axis::new(vec![0.0]).is_err());
+        assert!(Axis::new(vec![0.0, 0.0]).is_err());
+        assert!(Axis::new(vec![0.0, f64::NAN]).is_err());
+        assert!(Grid2::new(vec![0.0, 1.0], vec![0.0, 1.0], vec![1.0; 3]).is_err());
+    }
+}

@@ -1,0 +1,5 @@
+//! Numerical kernels shared by the physics crates and the solver.
+
+pub mod interp;
+
+pub use interp::{Axis, Grid2, Hermite1, InterpError};

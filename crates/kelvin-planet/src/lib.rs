@@ -1,0 +1,1 @@
+//! Placeholder crate root; modules are added by their issue.
