@@ -6,6 +6,7 @@
 
 pub mod composition;
 pub mod constants;
+pub mod docs;
 pub mod eos;
 pub mod math;
 pub mod opacity;
