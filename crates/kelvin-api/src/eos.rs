@@ -155,12 +155,7 @@ pub trait Eos: Send + Sync {
 
     /// The state at (ln ρ, ln T): solves ln ρ(ln P, ln T) = ln ρ for ln P by safeguarded Newton,
     /// starting from the ideal-gas pressure with μ = 2.3.
-    fn eval_rho_t(
-        &self,
-        comp: &Composition,
-        ln_rho: f64,
-        ln_t: f64,
-    ) -> Result<EosState, EosError> {
+    fn eval_rho_t(&self, comp: &Composition, ln_rho: f64, ln_t: f64) -> Result<EosState, EosError> {
         invert_rho_t(self, comp, ln_rho, ln_t)
     }
 }

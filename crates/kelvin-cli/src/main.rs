@@ -1,1 +1,46 @@
-fn main() {}
+//! `kelvin`: command-line front end of the kelvin planet-evolution code.
+
+use clap::{Parser, Subcommand};
+use std::error::Error as _;
+use std::process::ExitCode;
+
+mod cmd_eos;
+
+/// kelvin — evolution of planets with H/He envelopes (Henyey solver; Chen & Rogers 2016).
+#[derive(Parser)]
+#[command(name = "kelvin", version, about, long_about = None)]
+struct Cli {
+    #[command(subcommand)]
+    command: Command,
+}
+
+#[derive(Subcommand)]
+enum Command {
+    /// Print every equation-of-state quantity at one (P, T) or (ρ, T) point.
+    Eos(cmd_eos::EosArgs),
+    /// Print every configuration key with unit, default and meaning.
+    Defaults,
+}
+
+fn main() -> ExitCode {
+    let cli = Cli::parse();
+    let result = match cli.command {
+        Command::Eos(a) => cmd_eos::run(&a),
+        Command::Defaults => {
+            print!("{}", kelvin::config::defaults_toml());
+            Ok(())
+        }
+    };
+    match result {
+        Ok(()) => ExitCode::SUCCESS,
+        Err(e) => {
+            eprintln!("error: {e}");
+            let mut src = e.source();
+            while let Some(s) = src {
+                eprintln!("  caused by: {s}");
+                src = s.source();
+            }
+            ExitCode::FAILURE
+        }
+    }
+}

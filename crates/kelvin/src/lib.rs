@@ -1,2 +1,12 @@
-//! kelvin: evolution of planets with H/He envelopes.
-pub use kelvin_api::constants;
+//! kelvin: evolution of planets with H/He envelopes — sub-Neptunes, Neptunes and gas giants —
+//! by a Henyey solution of the envelope structure over an inert core, with irradiation and
+//! photo-evaporation, reproducing Chen & Rogers (2016, ApJ 831, 180).
+//!
+//! This facade re-exports the physics crates and holds configuration, output and experiments.
+#![deny(missing_docs)]
+
+pub mod config;
+pub mod io;
+mod suggest;
+
+pub use kelvin_api::{constants, Composition, Eos, EosState, Opacity};

@@ -14,7 +14,9 @@ use thiserror::Error;
 #[non_exhaustive]
 pub enum InterpError {
     /// An axis has fewer than two points, is not strictly increasing or is not finite.
-    #[error("axis is not a strictly increasing list of at least two finite points (at index {index})")]
+    #[error(
+        "axis is not a strictly increasing list of at least two finite points (at index {index})"
+    )]
     BadAxis {
         /// First offending index.
         index: usize,

@@ -1,0 +1,445 @@
+//! The run configuration: TOML, one section per struct, `deny_unknown_fields`, and defaults
+//! that reproduce CR16. Each section documents its keys through [`Documented`], which is the
+//! single source for `kelvin defaults` and for the unknown-key check.
+
+use crate::suggest::nearest;
+use kelvin_api::docs::{Documented, FieldDoc};
+use serde::{Deserialize, Serialize};
+use std::path::{Path, PathBuf};
+use thiserror::Error;
+
+/// Errors reading or validating a configuration.
+#[derive(Debug, Error)]
+#[non_exhaustive]
+pub enum ConfigError {
+    /// The file could not be read.
+    #[error("cannot read config {path}: {source}")]
+    Io {
+        /// The path.
+        path: PathBuf,
+        /// The cause.
+        source: std::io::Error,
+    },
+    /// The text is not valid TOML or a value has the wrong type.
+    #[error("{origin}: {message}")]
+    Parse {
+        /// File name or "<flags>".
+        origin: String,
+        /// The parser's message (with line and column).
+        message: String,
+    },
+    /// A section that does not exist.
+    #[error("{origin}: unknown section [{section}]{}", hint(.suggestion))]
+    UnknownSection {
+        /// File name.
+        origin: String,
+        /// The section given.
+        section: String,
+        /// The nearest valid section.
+        suggestion: Option<String>,
+    },
+    /// A key that does not exist in its section.
+    #[error("{origin}: unknown key `{key}` in [{section}]{}", hint(.suggestion))]
+    UnknownKey {
+        /// File name.
+        origin: String,
+        /// The section.
+        section: String,
+        /// The key given.
+        key: String,
+        /// The nearest valid key.
+        suggestion: Option<String>,
+    },
+    /// A value outside its allowed range, or keys that contradict each other.
+    #[error("invalid [{section}] {key} = {value}: {reason}")]
+    Invalid {
+        /// The section.
+        section: &'static str,
+        /// The key.
+        key: &'static str,
+        /// The value given, as text.
+        value: String,
+        /// What is allowed.
+        reason: String,
+    },
+}
+
+fn hint(s: &Option<String>) -> String {
+    match s {
+        Some(k) => format!(" (did you mean `{k}`?)"),
+        None => String::new(),
+    }
+}
+
+/// `[planet]`: the planet to evolve.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize, Default)]
+#[serde(default, deny_unknown_fields)]
+pub struct PlanetConfig {
+    /// Total initial mass [M⊕] (core + envelope). Required.
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub mass_mearth: Option<f64>,
+    /// Initial envelope mass fraction M_env / M_p, in (0, 1). Required.
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub f_env: Option<f64>,
+    /// Core composition: "rocky", "icerock" or "icerock5050".
+    pub core: CoreChoice,
+    /// Orbital semi-major axis [AU]; give this or `flux_fearth`.
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub a_au: Option<f64>,
+    /// Bolometric flux at the planet [F⊕]; give this or `a_au`.
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub flux_fearth: Option<f64>,
+}
+
+/// Core composition names accepted in the config (mapped onto the core models).
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Deserialize, Default)]
+#[serde(rename_all = "lowercase")]
+pub enum CoreChoice {
+    /// Earth-like: 70 % silicate, 30 % Fe (Rogers et al. 2011; CR16 §2.1).
+    #[default]
+    Rocky,
+    /// Ice–rock: 67 % H₂O, 23 % silicate, 10 % Fe (Rogers et al. 2011; CR16 §2.1).
+    Icerock,
+    /// 50 % ice, 50 % rock, as CR16 Table 1 (radius from Fortney et al. 2007).
+    Icerock5050,
+}
+
+impl std::str::FromStr for CoreChoice {
+    type Err = ConfigError;
+    fn from_str(s: &str) -> Result<Self, Self::Err> {
+        match s {
+            "rocky" => Ok(Self::Rocky),
+            "icerock" => Ok(Self::Icerock),
+            "icerock5050" => Ok(Self::Icerock5050),
+            other => Err(ConfigError::Invalid {
+                section: "planet",
+                key: "core",
+                value: other.to_string(),
+                reason: "expected one of rocky, icerock, icerock5050".into(),
+            }),
+        }
+    }
+}
+
+impl Documented for PlanetConfig {
+    const SECTION: &'static str = "planet";
+    const FIELDS: &'static [FieldDoc] = &[
+        FieldDoc {
+            key: "mass_mearth",
+            unit: "M_earth",
+            doc: "total initial planet mass, core + envelope (required)",
+        },
+        FieldDoc {
+            key: "f_env",
+            unit: "",
+            doc: "initial envelope mass fraction M_env/M_p, 0 < f_env < 1 (required)",
+        },
+        FieldDoc {
+            key: "core",
+            unit: "-",
+            doc: "core composition: rocky (70% silicate/30% Fe), icerock (67% H2O/23% silicate/10% Fe), icerock5050 (CR16 Table 1)",
+        },
+        FieldDoc {
+            key: "a_au",
+            unit: "AU",
+            doc: "orbital semi-major axis (give a_au or flux_fearth)",
+        },
+        FieldDoc {
+            key: "flux_fearth",
+            unit: "F_earth",
+            doc: "bolometric flux at the planet, 1 F_earth = L_sun/(4 pi AU^2) (give a_au or flux_fearth)",
+        },
+    ];
+}
+
+/// `[eos]`: equation of state.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[serde(default, deny_unknown_fields)]
+pub struct EosConfig {
+    /// EOS id: "scvh95" (embedded) or "cms19" (tables from `data_dir`).
+    pub id: String,
+    /// Helium mass fraction Y of the envelope.
+    pub y: f64,
+    /// Metal mass fraction Z of the envelope.
+    pub z: f64,
+    /// How metals enter the SCvH EOS: "as_helium" (MESA r7623) or another option of kelvin-eos.
+    pub metals: String,
+    /// Directory holding large optional tables (CMS19); `KELVIN_DATA` when unset.
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub data_dir: Option<PathBuf>,
+}
+
+impl Default for EosConfig {
+    fn default() -> Self {
+        Self {
+            id: "scvh95".into(),
+            y: 0.25,
+            z: 0.03,
+            metals: "as_helium".into(),
+            data_dir: None,
+        }
+    }
+}
+
+impl Documented for EosConfig {
+    const SECTION: &'static str = "eos";
+    const FIELDS: &'static [FieldDoc] = &[
+        FieldDoc {
+            key: "id",
+            unit: "-",
+            doc: "equation of state: scvh95 (Saumon, Chabrier & van Horn 1995; CR16 §2) or cms19 (Chabrier et al. 2019, tables from data_dir)",
+        },
+        FieldDoc {
+            key: "y",
+            unit: "",
+            doc: "helium mass fraction of the envelope (CR16 §2: 0.25)",
+        },
+        FieldDoc {
+            key: "z",
+            unit: "",
+            doc: "metal mass fraction of the envelope (CR16 §2: 0.03)",
+        },
+        FieldDoc {
+            key: "metals",
+            unit: "-",
+            doc: "metals in the SCvH EOS: as_helium (MESA r7623, Y_eff = 1 - X) or the better option of kelvin-eos",
+        },
+        FieldDoc {
+            key: "data_dir",
+            unit: "path",
+            doc: "directory with the optional large tables (CMS19); default: $KELVIN_DATA",
+        },
+    ];
+}
+
+/// `[host]`: the host star.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[serde(default, deny_unknown_fields)]
+pub struct HostConfig {
+    /// Bolometric luminosity [L☉] (constant in time, as CR16).
+    pub luminosity_lsun: f64,
+    /// Stellar mass [M☉] (tidal factor, Hill radius).
+    pub mass_msun: f64,
+}
+
+impl Default for HostConfig {
+    fn default() -> Self {
+        Self {
+            luminosity_lsun: 1.0,
+            mass_msun: 1.0,
+        }
+    }
+}
+
+impl Documented for HostConfig {
+    const SECTION: &'static str = "host";
+    const FIELDS: &'static [FieldDoc] = &[
+        FieldDoc {
+            key: "luminosity_lsun",
+            unit: "L_sun",
+            doc: "bolometric luminosity of the host, constant in time (CR16: Sun-like)",
+        },
+        FieldDoc {
+            key: "mass_msun",
+            unit: "M_sun",
+            doc: "host mass, for the Hill radius of the tidal factor (Erkaev et al. 2007)",
+        },
+    ];
+}
+
+/// `[run]`: what to run and where to write it.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[serde(default, deny_unknown_fields)]
+pub struct RunConfig {
+    /// Age at which the run stops [Gyr].
+    pub age_gyr: f64,
+    /// Photo-evaporative mass loss on or off.
+    pub mass_loss: bool,
+    /// Output directory (created; must not hold a previous run unless `overwrite`).
+    pub out: PathBuf,
+    /// Replace the files of a previous run in `out`.
+    pub overwrite: bool,
+}
+
+impl Default for RunConfig {
+    fn default() -> Self {
+        Self {
+            age_gyr: 10.0,
+            mass_loss: true,
+            out: PathBuf::from("runs/kelvin"),
+            overwrite: true,
+        }
+    }
+}
+
+impl Documented for RunConfig {
+    const SECTION: &'static str = "run";
+    const FIELDS: &'static [FieldDoc] = &[
+        FieldDoc {
+            key: "age_gyr",
+            unit: "Gyr",
+            doc: "stop at this planet age (CR16 Tables 2-3: 10 Gyr)",
+        },
+        FieldDoc {
+            key: "mass_loss",
+            unit: "bool",
+            doc: "photo-evaporative mass loss (CR16 §2.3), switched on at controls.mass_loss_start_age",
+        },
+        FieldDoc {
+            key: "out",
+            unit: "path",
+            doc: "run directory for history.data, profile<N>.data, history.csv, run.json",
+        },
+        FieldDoc {
+            key: "overwrite",
+            unit: "bool",
+            doc: "replace the files of an earlier run in the same directory",
+        },
+    ];
+}
+
+/// The whole configuration of one run.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize, Default)]
+#[serde(default, deny_unknown_fields)]
+pub struct Config {
+    /// `[planet]`.
+    pub planet: PlanetConfig,
+    /// `[host]`.
+    pub host: HostConfig,
+    /// `[eos]`.
+    pub eos: EosConfig,
+    /// `[run]`.
+    pub run: RunConfig,
+}
+
+/// Section name → documented keys, for every section of [`Config`].
+pub fn sections() -> Vec<(&'static str, &'static [FieldDoc])> {
+    vec![
+        (PlanetConfig::SECTION, PlanetConfig::FIELDS),
+        (HostConfig::SECTION, HostConfig::FIELDS),
+        (EosConfig::SECTION, EosConfig::FIELDS),
+        (RunConfig::SECTION, RunConfig::FIELDS),
+    ]
+}
+
+impl Config {
+    /// Reads and validates a TOML file.
+    pub fn from_file(path: &Path) -> Result<Self, ConfigError> {
+        let text = std::fs::read_to_string(path).map_err(|source| ConfigError::Io {
+            path: path.to_path_buf(),
+            source,
+        })?;
+        Self::from_toml_str(&text, &path.display().to_string())
+    }
+
+    /// Parses TOML text; `origin` names it in errors. Unknown sections and keys are refused
+    /// with the nearest valid name.
+    pub fn from_toml_str(text: &str, origin: &str) -> Result<Self, ConfigError> {
+        let value: toml::Table = toml::from_str(text).map_err(|e| ConfigError::Parse {
+            origin: origin.into(),
+            message: e.to_string(),
+        })?;
+        check_keys(&value, origin)?;
+        let cfg: Config = toml::Value::Table(value)
+            .try_into()
+            .map_err(|e: toml::de::Error| ConfigError::Parse {
+                origin: origin.into(),
+                message: e.to_string(),
+            })?;
+        Ok(cfg)
+    }
+}
+
+/// Refuses sections and keys that no struct declares, naming the nearest valid one.
+fn check_keys(table: &toml::Table, origin: &str) -> Result<(), ConfigError> {
+    let secs = sections();
+    for (name, v) in table {
+        let Some((_, fields)) = secs.iter().find(|(s, _)| s == name) else {
+            return Err(ConfigError::UnknownSection {
+                origin: origin.into(),
+                section: name.clone(),
+                suggestion: nearest(name, secs.iter().map(|(s, _)| *s)).map(str::to_string),
+            });
+        };
+        if let toml::Value::Table(t) = v {
+            for key in t.keys() {
+                if !fields.iter().any(|f| f.key == key) {
+                    return Err(ConfigError::UnknownKey {
+                        origin: origin.into(),
+                        section: name.clone(),
+                        key: key.clone(),
+                        suggestion: nearest(key, fields.iter().map(|f| f.key)).map(str::to_string),
+                    });
+                }
+            }
+        }
+    }
+    Ok(())
+}
+
+/// Every key of every section with unit, default and meaning, as commented TOML.
+pub fn defaults_toml() -> String {
+    let defaults =
+        toml::Value::try_from(Config::default()).unwrap_or(toml::Value::Table(toml::Table::new()));
+    let mut out = String::from(
+        "# kelvin configuration: every key with its unit, default and meaning.\n\
+         # Generated from the config structs (`kelvin defaults`).\n",
+    );
+    for (sec, fields) in sections() {
+        out.push_str(&format!("\n[{sec}]\n"));
+        for f in fields {
+            let unit = if f.unit.is_empty() { "1" } else { f.unit };
+            out.push_str(&format!("# {} [{}]\n", f.doc, unit));
+            match defaults.get(sec).and_then(|s| s.get(f.key)) {
+                Some(v) => out.push_str(&format!("{} = {}\n", f.key, v)),
+                None => out.push_str(&format!("# {} = (unset)\n", f.key)),
+            }
+        }
+    }
+    out
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn every_serialised_key_is_documented() {
+        let v = toml::Value::try_from(Config::default()).unwrap();
+        for (sec, fields) in sections() {
+            if let Some(t) = v.get(sec).and_then(|s| s.as_table()) {
+                for k in t.keys() {
+                    assert!(
+                        fields.iter().any(|f| f.key == k),
+                        "[{sec}] {k} undocumented"
+                    );
+                }
+            }
+        }
+    }
+
+    #[test]
+    fn unknown_key_names_the_nearest_valid_one() {
+        let err = Config::from_toml_str("[planet]\nmass_mearht = 5\n", "t.toml").unwrap_err();
+        let msg = err.to_string();
+        assert!(
+            msg.contains("mass_mearht") && msg.contains("mass_mearth"),
+            "{msg}"
+        );
+        let err = Config::from_toml_str("[plante]\n", "t.toml").unwrap_err();
+        assert!(err.to_string().contains("did you mean `planet`"), "{err}");
+    }
+
+    #[test]
+    fn wrong_type_is_a_parse_error_with_position() {
+        let err =
+            Config::from_toml_str("[planet]\nmass_mearth = \"heavy\"\n", "t.toml").unwrap_err();
+        assert!(matches!(err, ConfigError::Parse { .. }), "{err}");
+    }
+
+    #[test]
+    fn unknown_core_is_refused() {
+        let err = Config::from_toml_str("[planet]\ncore = \"granite\"\n", "t.toml").unwrap_err();
+        assert!(err.to_string().contains("granite"), "{err}");
+    }
+}

@@ -1,0 +1,209 @@
+//! Output writers: MESA's text format (`history.data`, `profile<N>.data`, `profiles.index`,
+//! readable by the `mesa_reader` Python package) and CSV with the same columns.
+//!
+//! MESA layout (star/private/history.f90): line 1 header column numbers, line 2 header names,
+//! line 3 header values, line 4 blank, line 5 column numbers, line 6 column names, data from
+//! line 7. Strings are quoted; numbers are written with 16 significant digits.
+
+use std::fmt::Write as _;
+use std::io::Write as _;
+use std::path::{Path, PathBuf};
+use thiserror::Error;
+
+/// One table cell.
+#[derive(Debug, Clone, PartialEq)]
+pub enum Cell {
+    /// A real number (non-finite values are written as MESA's `-1d99` sentinel in MESA files,
+    /// counted, and as `NaN` in CSV).
+    F(f64),
+    /// An integer.
+    I(i64),
+    /// A string (quoted in MESA files).
+    S(String),
+}
+
+/// A MESA-style table: header (name, value) pairs, column names and rows.
+#[derive(Debug, Clone, Default, PartialEq)]
+pub struct Table {
+    /// Header entries (MESA lines 2–3).
+    pub header: Vec<(String, Cell)>,
+    /// Column names (MESA line 6).
+    pub columns: Vec<String>,
+    /// Rows, each as long as `columns`.
+    pub rows: Vec<Vec<Cell>>,
+}
+
+/// Errors writing output.
+#[derive(Debug, Error)]
+#[non_exhaustive]
+pub enum OutputError {
+    /// A file could not be written.
+    #[error("cannot write {path}: {source}")]
+    Io {
+        /// The path.
+        path: PathBuf,
+        /// The cause.
+        source: std::io::Error,
+    },
+    /// A row does not have one cell per column.
+    #[error("{what}: row {row} has {got} cells for {expected} columns")]
+    Shape {
+        /// Which table.
+        what: String,
+        /// Row index.
+        row: usize,
+        /// Cells in the row.
+        got: usize,
+        /// Columns.
+        expected: usize,
+    },
+}
+
+fn fmt_mesa(c: &Cell, non_finite: &mut usize) -> String {
+    match c {
+        Cell::F(v) if v.is_finite() => format!("{v:>40.16e}"),
+        Cell::F(_) => {
+            *non_finite += 1;
+            format!("{:>40}", "-1.0000000000000000e+99")
+        }
+        Cell::I(i) => format!("{i:>40}"),
+        Cell::S(s) => format!("{:>40}", format!("\"{s}\"")),
+    }
+}
+
+fn fmt_csv(c: &Cell) -> String {
+    match c {
+        Cell::F(v) if v.is_finite() => format!("{v:.16e}"),
+        Cell::F(_) => "NaN".into(),
+        Cell::I(i) => i.to_string(),
+        Cell::S(s) if s.contains(',') || s.contains('"') => {
+            format!("\"{}\"", s.replace('"', "\"\""))
+        }
+        Cell::S(s) => s.clone(),
+    }
+}
+
+impl Table {
+    fn check(&self, what: &str) -> Result<(), OutputError> {
+        for (row, r) in self.rows.iter().enumerate() {
+            if r.len() != self.columns.len() {
+                return Err(OutputError::Shape {
+                    what: what.into(),
+                    row,
+                    got: r.len(),
+                    expected: self.columns.len(),
+                });
+            }
+        }
+        Ok(())
+    }
+
+    /// The table in MESA text format; also returns how many non-finite numbers were written
+    /// as the `-1d99` sentinel.
+    pub fn to_mesa_string(&self) -> Result<(String, usize), OutputError> {
+        self.check("mesa table")?;
+        let mut nf = 0;
+        let mut s = String::new();
+        let idx = |n: usize| -> String { (1..=n).map(|i| format!("{i:>40}")).collect() };
+        let names = |v: &mut dyn Iterator<Item = &String>| -> String {
+            v.map(|n| format!("{n:>40}")).collect()
+        };
+        let _ = writeln!(s, "{}", idx(self.header.len()));
+        let _ = writeln!(s, "{}", names(&mut self.header.iter().map(|(n, _)| n)));
+        let hv: String = self
+            .header
+            .iter()
+            .map(|(_, c)| fmt_mesa(c, &mut nf))
+            .collect();
+        let _ = writeln!(s, "{hv}");
+        let _ = writeln!(s);
+        let _ = writeln!(s, "{}", idx(self.columns.len()));
+        let _ = writeln!(s, "{}", names(&mut self.columns.iter()));
+        for r in &self.rows {
+            let line: String = r.iter().map(|c| fmt_mesa(c, &mut nf)).collect();
+            let _ = writeln!(s, "{line}");
+        }
+        Ok((s, nf))
+    }
+
+    /// The table as CSV: header entries as `# name = value` comment lines, then the columns.
+    pub fn to_csv_string(&self) -> Result<String, OutputError> {
+        self.check("csv table")?;
+        let mut s = String::new();
+        for (n, c) in &self.header {
+            let _ = writeln!(s, "# {n} = {}", fmt_csv(c));
+        }
+        let _ = writeln!(s, "{}", self.columns.join(","));
+        for r in &self.rows {
+            let line: Vec<String> = r.iter().map(fmt_csv).collect();
+            let _ = writeln!(s, "{}", line.join(","));
+        }
+        Ok(s)
+    }
+}
+
+/// Writes `text` to `path` atomically (a temporary file renamed into place), so a crash never
+/// leaves a partial file that could be taken for a result.
+pub fn write_atomic(path: &Path, text: &str) -> Result<(), OutputError> {
+    let err = |source| OutputError::Io {
+        path: path.to_path_buf(),
+        source,
+    };
+    let tmp = path.with_extension("partial");
+    let mut f = std::fs::File::create(&tmp).map_err(err)?;
+    f.write_all(text.as_bytes()).map_err(err)?;
+    f.sync_all().map_err(err)?;
+    std::fs::rename(&tmp, path).map_err(err)
+}
+
+/// `profiles.index` text for (model_number, profile_number) pairs (MESA format: a first line,
+/// then `model_number priority profile_number` per line).
+pub fn profiles_index(entries: &[(i64, i64)]) -> String {
+    let mut s = format!(
+        "{} models.    lines hold model number, priority, and profile number.\n",
+        entries.len()
+    );
+    for (m, p) in entries {
+        let _ = writeln!(s, "{m:>10} {:>10} {p:>10}", 1);
+    }
+    s
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    fn table() -> Table {
+        Table {
+            header: vec![
+                ("version_number".into(), Cell::S("kelvin 0.1".into())),
+                ("initial_mass".into(), Cell::F(5.0)),
+            ],
+            columns: vec!["model_number".into(), "star_age".into()],
+            rows: vec![
+                vec![Cell::I(1), Cell::F(1.0e6)],
+                vec![Cell::I(2), Cell::F(f64::NAN)],
+            ],
+        }
+    }
+
+    #[test]
+    fn mesa_layout_has_names_on_lines_2_and_6_and_counts_sentinels() {
+        let (s, nf) = table().to_mesa_string().unwrap();
+        let lines: Vec<&str> = s.lines().collect();
+        assert!(lines[1].contains("version_number") && lines[1].contains("initial_mass"));
+        assert!(lines[2].contains("\"kelvin 0.1\""));
+        assert!(lines[3].is_empty());
+        assert!(lines[5].contains("model_number") && lines[5].contains("star_age"));
+        assert_eq!(lines.len(), 8);
+        assert_eq!(nf, 1);
+    }
+
+    #[test]
+    fn ragged_rows_are_refused() {
+        let mut t = table();
+        t.rows[0].pop();
+        assert!(t.to_csv_string().is_err());
+        assert!(t.to_mesa_string().is_err());
+    }
+}
