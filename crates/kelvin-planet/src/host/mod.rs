@@ -1,0 +1,356 @@
+//! The host star: bolometric luminosity history, flux at the planet, XUV history.
+//!
+//! CR16 §2.3 assume a Sun-like host with the XUV evolution of Ribas et al. (2005)
+//! ([`ribas05`]); the CR16-lineage MESA code uses a different EUV law
+//! (log₁₀ L_EUV = 29.12 − 1.24 log₁₀(t/Gyr), physics_params §4), offered as
+//! [`XuvLaw::Cr16Lineage`]. The bolometric luminosity is constant (L☉ by default); a power
+//! law in age is also implemented ([`LuminosityHistory::PowerLaw`]). Ages are the host's
+//! age, taken equal to the planet's age (CR16 §2.1 reset both to zero after re-inflation).
+
+pub mod ribas05;
+
+use crate::Req;
+use kelvin_api::constants::{AU_CGS, F_EARTH_CGS, GYR_S, L_SUN_CGS, M_SUN_CGS};
+use serde::{Deserialize, Serialize};
+use std::f64::consts::PI;
+use thiserror::Error;
+
+/// Errors of the host-star module.
+#[derive(Debug, Clone, Error, PartialEq)]
+#[non_exhaustive]
+pub enum HostError {
+    /// An argument is NaN, infinite or out of its physical range.
+    #[error("host: invalid input {what} = {value} ({requirement})")]
+    InvalidInput {
+        /// Which argument.
+        what: &'static str,
+        /// The value given.
+        value: f64,
+        /// What it must satisfy.
+        requirement: &'static str,
+    },
+    /// A law that diverges at t → 0 was asked for t ≤ 0 (no saturation set).
+    #[error("host: {law} is undefined at age {age_s} s (it diverges at t -> 0 and no saturation age is set)")]
+    AgeOutOfDomain {
+        /// Which law.
+        law: &'static str,
+        /// Age given \[s\].
+        age_s: f64,
+    },
+}
+
+/// Checks one scalar argument.
+pub(crate) fn check(what: &'static str, value: f64, req: Req) -> Result<f64, HostError> {
+    if req.holds(value) {
+        Ok(value)
+    } else {
+        Err(HostError::InvalidInput {
+            what,
+            value,
+            requirement: req.describe(),
+        })
+    }
+}
+
+/// Bolometric luminosity history of the host.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[serde(tag = "model", rename_all = "snake_case", deny_unknown_fields)]
+pub enum LuminosityHistory {
+    /// L = constant (CR16: a Sun-like host; default 1 L☉).
+    Constant {
+        /// L_bol [L☉], > 0.
+        l_bol_lsun: f64,
+    },
+    /// L = L_ref (t / t_ref)^α (a simple stand-in for a pre-main-sequence or main-sequence
+    /// brightening; not used by CR16). Undefined at t ≤ 0 for α < 0.
+    PowerLaw {
+        /// L_ref [L☉], > 0.
+        l_ref_lsun: f64,
+        /// t_ref \[Gyr\], > 0.
+        age_ref_gyr: f64,
+        /// α (finite).
+        exponent: f64,
+    },
+}
+
+impl Default for LuminosityHistory {
+    fn default() -> Self {
+        LuminosityHistory::Constant { l_bol_lsun: 1.0 }
+    }
+}
+
+/// XUV (or EUV) emission law of the host.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[serde(tag = "law", rename_all = "snake_case", deny_unknown_fields)]
+pub enum XuvLaw {
+    /// Ribas et al. (2005): F(1 AU) = F₀ (t/Gyr)^(−β), held at its t_sat value before t_sat
+    /// (see [`ribas05`]). Default F₀ = 29.7 erg cm⁻² s⁻¹, β = 1.23, t_sat = 0.1 Gyr.
+    Ribas05 {
+        /// F₀: XUV flux at 1 AU and 1 Gyr [erg cm⁻² s⁻¹].
+        f_1au_1gyr_erg_cm2_s: f64,
+        /// β (the flux falls as t^−β).
+        exponent: f64,
+        /// Saturation age t_sat \[Gyr\]: constant flux before it.
+        t_sat_gyr: f64,
+    },
+    /// CR16-lineage code (`imalsky/PlanetSuite` `run_star_extras.f`, physics_params §4):
+    /// log₁₀ L_EUV [erg s⁻¹] = c − s log₁₀(t/Gyr), F = L_EUV/(4πa²); c = 29.12, s = 1.24,
+    /// no saturation in that code (46.9 erg cm⁻² s⁻¹ at 1 AU and 1 Gyr).
+    Cr16Lineage {
+        /// c = log₁₀ L_EUV at 1 Gyr [erg s⁻¹].
+        log10_l_euv_1gyr_erg_s: f64,
+        /// s (L_EUV falls as t^−s).
+        slope: f64,
+        /// Optional saturation age \[Gyr\] (None = none, as in the lineage code; then t > 0
+        /// is required).
+        t_sat_gyr: Option<f64>,
+    },
+}
+
+impl Default for XuvLaw {
+    fn default() -> Self {
+        XuvLaw::Ribas05 {
+            f_1au_1gyr_erg_cm2_s: ribas05::F_1AU_1GYR_ERG_CM2_S,
+            exponent: ribas05::EXPONENT,
+            t_sat_gyr: ribas05::T_SAT_GYR,
+        }
+    }
+}
+
+impl XuvLaw {
+    /// The CR16-lineage law with its published constants (no saturation).
+    pub fn cr16_lineage() -> Self {
+        XuvLaw::Cr16Lineage {
+            log10_l_euv_1gyr_erg_s: 29.12,
+            slope: 1.24,
+            t_sat_gyr: None,
+        }
+    }
+}
+
+/// How the solar XUV law is applied to a host that is not the Sun.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Deserialize, Default)]
+#[serde(rename_all = "snake_case")]
+pub enum XuvScaling {
+    /// L_XUV ∝ L_bol: the solar law times L_bol(t)/L☉ (a fixed L_XUV/L_bol ratio, as
+    /// VPLanet's f_sat L_bol form). Identical to `Solar` for a 1 L☉ host. Default.
+    #[default]
+    WithBolometric,
+    /// The solar law as is, whatever the host's luminosity.
+    Solar,
+}
+
+/// Parameters of the host star (config section `host`).
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[serde(default, deny_unknown_fields)]
+pub struct HostParams {
+    /// Host mass [M☉], > 0 (enters the Hill radius of the escape model). Default 1.
+    pub mass_msun: f64,
+    /// Bolometric luminosity history. Default constant 1 L☉ (CR16: Sun-like host).
+    pub luminosity: LuminosityHistory,
+    /// XUV law. Default Ribas et al. (2005) (CR16 §2.3).
+    pub xuv: XuvLaw,
+    /// Scaling of the XUV law to a non-solar host. Default with L_bol.
+    pub xuv_scaling: XuvScaling,
+}
+
+impl Default for HostParams {
+    fn default() -> Self {
+        Self {
+            mass_msun: 1.0,
+            luminosity: LuminosityHistory::default(),
+            xuv: XuvLaw::default(),
+            xuv_scaling: XuvScaling::default(),
+        }
+    }
+}
+
+/// Where the planet is: an orbit, or a bolometric flux (then the orbit is the equivalent
+/// one around this host, a = √(L/(4πF))).
+#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
+#[serde(rename_all = "snake_case", deny_unknown_fields)]
+pub enum Orbit {
+    /// Semi-major axis \[AU\], > 0.
+    SemiMajorAxisAu(f64),
+    /// Bolometric flux [F⊕ = L☉/(4π AU²)], > 0.
+    FluxFearth(f64),
+}
+
+/// Irradiation at the planet at one age.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct OrbitState {
+    /// Semi-major axis (or equivalent orbit) a \[cm\].
+    pub a_cm: f64,
+    /// Bolometric flux F [erg cm⁻² s⁻¹].
+    pub f_bol_erg_cm2_s: f64,
+    /// Bolometric flux in F⊕.
+    pub flux_fearth: f64,
+    /// XUV flux F_XUV [erg cm⁻² s⁻¹].
+    pub f_xuv_erg_cm2_s: f64,
+}
+
+/// A host star (immutable).
+#[derive(Debug, Clone, PartialEq)]
+pub struct Host {
+    params: HostParams,
+}
+
+impl Host {
+    /// Validates the parameters.
+    pub fn new(params: HostParams) -> Result<Self, HostError> {
+        check("mass_msun", params.mass_msun, Req::Positive)?;
+        match params.luminosity {
+            LuminosityHistory::Constant { l_bol_lsun } => {
+                check("l_bol_lsun", l_bol_lsun, Req::Positive)?;
+            }
+            LuminosityHistory::PowerLaw {
+                l_ref_lsun,
+                age_ref_gyr,
+                exponent,
+            } => {
+                check("l_ref_lsun", l_ref_lsun, Req::Positive)?;
+                check("age_ref_gyr", age_ref_gyr, Req::Positive)?;
+                check("exponent", exponent, Req::Finite)?;
+            }
+        }
+        match params.xuv {
+            XuvLaw::Ribas05 {
+                f_1au_1gyr_erg_cm2_s,
+                exponent,
+                t_sat_gyr,
+            } => {
+                check(
+                    "f_1au_1gyr_erg_cm2_s",
+                    f_1au_1gyr_erg_cm2_s,
+                    Req::NonNegative,
+                )?;
+                check("exponent", exponent, Req::Finite)?;
+                check("t_sat_gyr", t_sat_gyr, Req::Positive)?;
+            }
+            XuvLaw::Cr16Lineage {
+                log10_l_euv_1gyr_erg_s,
+                slope,
+                t_sat_gyr,
+            } => {
+                check(
+                    "log10_l_euv_1gyr_erg_s",
+                    log10_l_euv_1gyr_erg_s,
+                    Req::Finite,
+                )?;
+                check("slope", slope, Req::Finite)?;
+                if let Some(t) = t_sat_gyr {
+                    check("t_sat_gyr", t, Req::Positive)?;
+                }
+            }
+        }
+        Ok(Self { params })
+    }
+
+    /// The Sun-like default host (CR16).
+    pub fn sun_like() -> Self {
+        Self {
+            params: HostParams::default(),
+        }
+    }
+
+    /// The parameters.
+    pub fn params(&self) -> &HostParams {
+        &self.params
+    }
+
+    /// Host mass \[g\].
+    pub fn m_star_g(&self) -> f64 {
+        self.params.mass_msun * M_SUN_CGS
+    }
+
+    /// Bolometric luminosity L_bol(t) [erg s⁻¹] at age `age_s` \[s\] (≥ 0).
+    pub fn l_bol_erg_s(&self, age_s: f64) -> Result<f64, HostError> {
+        let t = check("age_s", age_s, Req::NonNegative)?;
+        match self.params.luminosity {
+            LuminosityHistory::Constant { l_bol_lsun } => Ok(l_bol_lsun * L_SUN_CGS),
+            LuminosityHistory::PowerLaw {
+                l_ref_lsun,
+                age_ref_gyr,
+                exponent,
+            } => {
+                if t == 0.0 && exponent < 0.0 {
+                    return Err(HostError::AgeOutOfDomain {
+                        law: "luminosity power_law",
+                        age_s,
+                    });
+                }
+                Ok(l_ref_lsun * L_SUN_CGS * (t / (age_ref_gyr * GYR_S)).powf(exponent))
+            }
+        }
+    }
+
+    /// Bolometric flux L_bol/(4πa²) [erg cm⁻² s⁻¹] at orbit `a_cm` \[cm\] (> 0).
+    pub fn f_bol_erg_cm2_s(&self, age_s: f64, a_cm: f64) -> Result<f64, HostError> {
+        let a = check("a_cm", a_cm, Req::Positive)?;
+        Ok(self.l_bol_erg_s(age_s)? / (4.0 * PI * a * a))
+    }
+
+    /// The orbit at which the bolometric flux is `flux_erg_cm2_s` (> 0):
+    /// a = √(L_bol(t)/(4πF)) \[cm\].
+    pub fn equivalent_orbit_cm(&self, age_s: f64, flux_erg_cm2_s: f64) -> Result<f64, HostError> {
+        let f = check("flux_erg_cm2_s", flux_erg_cm2_s, Req::Positive)?;
+        Ok((self.l_bol_erg_s(age_s)? / (4.0 * PI * f)).sqrt())
+    }
+
+    /// XUV flux at the planet [erg cm⁻² s⁻¹] for host age `age_s` \[s\] and orbit `a_cm` \[cm\]:
+    /// the chosen law at 1 AU, times (1 AU/a)², times L_bol(t)/L☉ if
+    /// [`XuvScaling::WithBolometric`].
+    pub fn f_xuv_erg_cm2_s(&self, age_s: f64, a_cm: f64) -> Result<f64, HostError> {
+        let t = check("age_s", age_s, Req::NonNegative)?;
+        let a = check("a_cm", a_cm, Req::Positive)?;
+        let f_1au = match self.params.xuv {
+            XuvLaw::Ribas05 {
+                f_1au_1gyr_erg_cm2_s,
+                exponent,
+                t_sat_gyr,
+            } => ribas05::f_xuv_1au_erg_cm2_s(t, f_1au_1gyr_erg_cm2_s, exponent, t_sat_gyr),
+            XuvLaw::Cr16Lineage {
+                log10_l_euv_1gyr_erg_s,
+                slope,
+                t_sat_gyr,
+            } => {
+                let t_eff = match t_sat_gyr {
+                    Some(ts) => t.max(ts * GYR_S),
+                    None => t,
+                };
+                if t_eff <= 0.0 {
+                    return Err(HostError::AgeOutOfDomain {
+                        law: "cr16_lineage EUV law",
+                        age_s,
+                    });
+                }
+                // log10 L_EUV = c − s log10(t/Gyr); F(1 AU) = L/(4π AU²).
+                let log10_l = log10_l_euv_1gyr_erg_s - slope * (t_eff / GYR_S).log10();
+                10f64.powf(log10_l) / (4.0 * PI * AU_CGS * AU_CGS)
+            }
+        };
+        let scale = match self.params.xuv_scaling {
+            XuvScaling::WithBolometric => self.l_bol_erg_s(t)? / L_SUN_CGS,
+            XuvScaling::Solar => 1.0,
+        };
+        Ok(f_1au * scale * (AU_CGS / a).powi(2))
+    }
+
+    /// Orbit, bolometric and XUV flux at age `age_s` for an [`Orbit`].
+    pub fn orbit_state(&self, orbit: Orbit, age_s: f64) -> Result<OrbitState, HostError> {
+        let a_cm = match orbit {
+            Orbit::SemiMajorAxisAu(a_au) => check("a_au", a_au, Req::Positive)? * AU_CGS,
+            Orbit::FluxFearth(f) => {
+                let f = check("flux_fearth", f, Req::Positive)?;
+                self.equivalent_orbit_cm(age_s, f * F_EARTH_CGS)?
+            }
+        };
+        let f_bol = self.f_bol_erg_cm2_s(age_s, a_cm)?;
+        Ok(OrbitState {
+            a_cm,
+            f_bol_erg_cm2_s: f_bol,
+            flux_fearth: f_bol / F_EARTH_CGS,
+            f_xuv_erg_cm2_s: self.f_xuv_erg_cm2_s(age_s, a_cm)?,
+        })
+    }
+}
