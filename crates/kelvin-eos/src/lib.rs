@@ -5,8 +5,28 @@
 //! - [`cms19`]: Chabrier, Mazevet & Soubiran (2019) / Chabrier & Debras (2021) tables, read
 //!   from a directory the user gives.
 //! - [`ideal`]: the ideal H₂/He(+Z) gas used as the low-density extension.
+//! - [`dual`]: second-order forward-mode derivatives in (ln P, ln T) used by [`ideal`].
+//!
+//! Entropy convention: every `s` is the specific entropy in erg g⁻¹ K⁻¹. CR16's s_max law is in
+//! k_B per baryon; convert with [`s_kb_per_baryon`] / [`s_cgs_from_kb_per_baryon`].
 #![deny(missing_docs)]
 
 pub mod cms19;
+pub mod dual;
 pub mod ideal;
 pub mod scvh95;
+
+pub use scvh95::{MetalTreatment, PptTreatment, Scvh95, Scvh95Options};
+
+use kelvin_api::constants::{K_BOLTZMANN_CGS, M_U_CGS};
+
+/// Specific entropy in k_B per baryon from erg g⁻¹ K⁻¹: s m_u / k_B (a baryon counted as one
+/// atomic mass unit, as MESA's `s / (N_A k_B)`).
+pub fn s_kb_per_baryon(s_cgs: f64) -> f64 {
+    s_cgs * M_U_CGS / K_BOLTZMANN_CGS
+}
+
+/// Inverse of [`s_kb_per_baryon`]: erg g⁻¹ K⁻¹ from k_B per baryon.
+pub fn s_cgs_from_kb_per_baryon(s_kb: f64) -> f64 {
+    s_kb * K_BOLTZMANN_CGS / M_U_CGS
+}

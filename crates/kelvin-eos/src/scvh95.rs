@@ -1,1 +1,1117 @@
-//! (being written)
+//! Saumon, Chabrier & van Horn (1995, ApJS 99, 713; "SCvH95") hydrogen and helium tables,
+//! mixed by the additive-volume rule with SCvH's ideal entropy of mixing, and extended by an
+//! ideal H₂/H/He gas ([`crate::ideal`]) below the tables' lowest pressure and temperature.
+//!
+//! # What is computed
+//! Each species (H, He, and optionally the metals) is evaluated at the total (P, T):
+//! - inside the tables by a C¹ bicubic Hermite interpolant of the tabulated columns
+//!   (log ρ, log S, log U, the four logarithmic derivatives, and the particle and electron
+//!   numbers per nucleus formed from the concentration columns), on the rectilinear
+//!   (log T, log P) grid with NaN beyond each isotherm's last pressure;
+//! - below log P = 4 or log T = 2.10 by [`crate::ideal`], blended with the table over
+//!   4.0 ≤ log P ≤ 4.6 and, below 1 bar, 2.10 ≤ log T ≤ 2.26 with a C² weight (quintic
+//!   smoothsteps, see `table_weight`); [`EosState::frac_table`] reports the table weight.
+//!   Below log T = 2.10 the domain therefore ends at log P = 5 (where the taper starts to
+//!   require the table).
+//!
+//! The mixture (SCvH95 §5): 1/ρ = Σ X_k/ρ_k (additive volume), u = Σ X_k u_k and
+//! s = Σ X_k s_k + s_mix, with SCvH95's ideal entropy of mixing (their §5; the authors' README
+//! corrects the factor of their eq. (56) to 2/3, which this form has built in; the exact
+//! equation numbers of the mixing formula were not checked against the paper), written in the
+//! equivalent form
+//! s_mix = k [g(N_H, N_He[, N_Z]) − g(N_e,H, N_e,He)], g(n) = N ln N − Σ n_i ln n_i, where N_k
+//! is the number of free particles (electrons included) and N_e,k the number of free electrons
+//! of component k per gram, from the tables' number concentrations.
+//!
+//! Two sets of first derivatives are kept, as MESA does with the SCvH columns:
+//! - the partials of ln ρ, s, u in [`EosState`] are the exact derivatives of the returned
+//!   values (what a Newton Jacobian differentiates);
+//! - the response functions χ_ρ, χ_T, c_p, c_v, ∇_ad, Γ₁ use the tabulated derivative columns
+//!   (interpolated themselves, so C¹ with exact partials), mixed consistently:
+//!   ∇_ad = −(∂s/∂ln P)_T / (∂s/∂ln T)_P of the *mixture*, c_p = (∂s/∂ln T)_P,
+//!   χ_ρ = 1 / (∂ln ρ/∂ln P)_T, χ_T = −(∂ln ρ/∂ln T)_P / (∂ln ρ/∂ln P)_T,
+//!   c_v = c_p − P χ_T² / (ρ T χ_ρ), Γ₁ = χ_ρ / (1 − χ_T ∇_ad).
+//!   The two sets agree to the tables' precision.
+//!
+//! Radiation is **not** included (the tables exclude the photon gas; planet envelopes are
+//! gas-dominated: P_rad/P < 10⁻³ wherever CR16 envelopes go).
+//!
+//! # Entropy convention
+//! `s` is the specific entropy in erg g⁻¹ K⁻¹ on SCvH95's absolute scale (their tables); the
+//! ideal extension's zero point is shifted per species to match the table at
+//! (log P, log T) = (4.0, [`LOG10_T_S_MATCH`]). [`crate::s_kb_per_baryon`] converts to
+//! k_B per baryon (s m_u / k_B), the unit of CR16's s_max law.
+//!
+//! # Domain
+//! log T ∈ [1.5, 7.06]; inside the tables up to each isotherm's maximum pressure; where the
+//! ideal gas contributes (frac_table < 1) additionally log P ≤ [`LOG10_P_IDEAL_MAX`] and a Saha
+//! hydrogen-ionisation estimate ≤ [`IONISATION_MAX`]. Anything else is
+//! [`EosError::OutOfDomain`], never a clamp.
+//!
+//! # Plasma phase transition
+//! The default is [`PptTreatment::Smoothed`]: `H_TAB_I` (interpolated across the PPT)
+//! everywhere, which is what MESA's SCvH-based eosDT tables are built from, and the only
+//! choice that is C¹ everywhere (the phase-1 table lists ∇_ad < 0 near the critical point).
+//! With [`PptTreatment::PhaseTables`] the README §3 procedure is followed: for
+//! 3.54 ≤ log T < 4.82 and 10.5 < log P < 14.1 hydrogen comes from `H_TAB_P1` below the
+//! transition pressure (from `RHO_CRIT`, linear in log T, or 11.75 above the critical
+//! log T = 4.18) and from `H_TAB_P2` above it. ρ and s jump across the transition (it is
+//! first order) and by small amounts at the edges of that box: the EOS is C¹ everywhere else.
+
+mod grid;
+pub mod parse;
+
+pub use parse::{parse_rho_crit, parse_table, CoexistencePoint, Isotherm, RawTable};
+
+use crate::dual::D2;
+use crate::ideal::{self, IdealSpecies};
+use grid::{slopes_2d, FieldSpec, MultiGrid, Sample};
+use kelvin_api::constants::{K_BOLTZMANN_CGS, M_HELIUM_CGS, M_HYDROGEN_CGS, M_U_CGS};
+use kelvin_api::{Composition, Dpt, Eos, EosError, EosState};
+use parse::*;
+use sha2::{Digest, Sha256};
+use std::f64::consts::LN_10;
+use std::sync::Arc;
+
+/// The EOS id (config string).
+pub const ID: &str = "scvh95";
+
+/// Lowest log10 T \[K\] of the domain (ideal gas below the tables' 2.10; H₂ is a dilute gas
+/// there at P ≤ 10 bar but condenses near 20–30 K).
+pub const LOG10_T_MIN: f64 = 1.5;
+/// Highest log10 T \[K\] of the domain (the tables' last isotherm).
+pub const LOG10_T_MAX: f64 = 7.06;
+/// Lowest log10 P of the tables.
+pub const LOG10_P_TABLE_MIN: f64 = 4.0;
+/// Width in log10 P of the ideal-gas → table blend above [`LOG10_P_TABLE_MIN`] (3 table steps).
+pub const LOG10_P_BLEND_WIDTH: f64 = 0.6;
+/// Lowest log10 T of the tables.
+pub const LOG10_T_TABLE_MIN: f64 = 2.10;
+/// Width in log10 T of the ideal-gas → table blend above [`LOG10_T_TABLE_MIN`] (2 isotherms).
+pub const LOG10_T_BLEND_WIDTH: f64 = 0.16;
+/// log10 P above which the low-T blend is switched off (the table alone is used from
+/// log T = 2.10): 1 bar.
+pub const LOG10_P_T_BLEND_END: f64 = 6.0;
+/// Width in log10 P of the taper that switches the low-T blend off below
+/// [`LOG10_P_T_BLEND_END`].
+pub const LOG10_P_T_BLEND_TAPER: f64 = 1.0;
+/// Highest log10 P where the ideal gas may contribute: at log T = 2.10 the table's H density
+/// departs from the ideal value by 0.05 % at log P = 6 (0.4 % at 7, 6 % at 8); above 1 bar the
+/// non-ideality, amplified by the narrow low-T blend, spoils c_p by several per cent.
+pub const LOG10_P_IDEAL_MAX: f64 = 6.0;
+/// Largest Saha ionisation fraction of H for which the ion-free ideal gas is used.
+pub const IONISATION_MAX: f64 = 1e-3;
+/// log10 T of the table node (at log P = 4) where the ideal gas entropy is matched to the
+/// table, per species: ≈ 660 K, where rotation is fully excited, vibration frozen and H₂
+/// undissociated, so the ideal model is at its best.
+pub const LOG10_T_S_MATCH: f64 = 2.82;
+
+/// Share of the particle (or electron) total below which a component is left out of the
+/// mixing entropy (its contribution is then below 10⁻⁸ of the total).
+const MIX_NEGLIGIBLE: f64 = 1e-10;
+/// Free electrons per nucleus below which a component's electrons are not counted in the
+/// mixing entropy, ramped in smoothly (C²) up to twice this value. The tables print the
+/// concentrations to 6 digits, so 1 − X(H2) − X(H) carries rounding residues up to ~5·10⁻⁶
+/// that are not electrons; x ln x of such residues would put spurious 1/x terms into the
+/// second derivatives (∇_ad partials).
+const E_MIX_MIN: f64 = 1e-5;
+
+/// The C² ramp of [`E_MIX_MIN`] applied to electrons per nucleus `e` with its response
+/// derivatives: ẽ = e R((e − e₀)/e₀), R the quintic smoothstep.
+fn ramp_electrons(e: Dpt, ep: Dpt, et: Dpt) -> (Dpt, Dpt, Dpt) {
+    let (r, dr, ddr) = smootherstep(e.val, E_MIX_MIN, E_MIX_MIN);
+    if r == 1.0 {
+        return (e, ep, et);
+    }
+    // f(e) = e R(e): f' = R + e R', f'' = 2 R' + e R''
+    let f = e.val * r;
+    let f1 = r + e.val * dr;
+    let f2 = 2.0 * dr + e.val * ddr;
+    let out = dpt(f, f1 * e.d_ln_p, f1 * e.d_ln_t);
+    let resp = |q: Dpt| {
+        dpt(
+            f1 * q.val,
+            f2 * e.d_ln_p * q.val + f1 * q.d_ln_p,
+            f2 * e.d_ln_t * q.val + f1 * q.d_ln_t,
+        )
+    };
+    (out, resp(ep), resp(et))
+}
+
+/// How the metals Z enter the SCvH (H/He-only) tables.
+#[derive(Debug, Clone, Copy, PartialEq)]
+#[non_exhaustive]
+pub enum MetalTreatment {
+    /// Metals counted as helium, Y_eff = 1 − X (MESA r7623 in the SCvH region; shared
+    /// physics_params.md §5a). The default.
+    AsHelium,
+    /// Metals as a third additive-volume component, a Noble–Abel gas
+    /// ([`crate::ideal::noble_abel`]) of molecular weight `mu_z` \[m_u\] and limiting density
+    /// `rho0_cgs` \[g cm⁻³\], with its particles in the ideal entropy of mixing.
+    AdditiveVolume {
+        /// Molecular weight \[m_u\].
+        mu_z: f64,
+        /// Limiting (close-packed) density \[g cm⁻³\].
+        rho0_cgs: f64,
+    },
+}
+
+impl MetalTreatment {
+    /// [`MetalTreatment::AdditiveVolume`] with water-like metals: μ_Z = 18.015 and
+    /// ρ₀ = 2 g cm⁻³ (of the order of compressed water at 10–100 GPa). A rough model.
+    pub const fn water_like() -> Self {
+        Self::AdditiveVolume {
+            mu_z: 18.015,
+            rho0_cgs: 2.0,
+        }
+    }
+}
+
+/// Treatment of hydrogen's plasma phase transition (SCvH95 README §3).
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+#[non_exhaustive]
+pub enum PptTreatment {
+    /// Phase-1/phase-2 tables on either side of the transition pressure, as the SCvH README
+    /// §3 describes for applications that want the first-order transition.
+    PhaseTables,
+    /// `H_TAB_I` everywhere, smooth across the PPT region (the default: MESA's choice, and C¹).
+    Smoothed,
+}
+
+/// Options of [`Scvh95`].
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct Scvh95Options {
+    /// Metals. Default [`MetalTreatment::AsHelium`].
+    pub metals: MetalTreatment,
+    /// PPT. Default [`PptTreatment::Smoothed`].
+    pub ppt: PptTreatment,
+}
+
+impl Default for Scvh95Options {
+    fn default() -> Self {
+        Self {
+            metals: MetalTreatment::AsHelium,
+            ppt: PptTreatment::Smoothed,
+        }
+    }
+}
+
+/// Which hydrogen table a point uses.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum HydrogenTable {
+    /// `H_TAB_I.A`.
+    Interpolated,
+    /// `H_TAB_P1.A` (low-density phase).
+    Phase1,
+    /// `H_TAB_P2.A` (high-density phase).
+    Phase2,
+}
+
+// Field indices of the per-species grid.
+const F_LRHO: usize = 0;
+const F_LS: usize = 1;
+const F_LU: usize = 2;
+const F_DRT: usize = 3;
+const F_DRP: usize = 4;
+const F_DST: usize = 5;
+const F_DSP: usize = 6;
+const F_A: usize = 7;
+const F_E: usize = 8;
+const F_DAT: usize = 9;
+const F_DAP: usize = 10;
+const F_DET: usize = 11;
+const F_DEP: usize = 12;
+const NF: usize = 13;
+
+/// One species table on its grid (x = log10 T, y = log10 P).
+#[derive(Debug, Clone)]
+struct SpeciesTable {
+    name: &'static str,
+    grid: MultiGrid,
+}
+
+/// Particles and free electrons per nucleus from the two concentration columns.
+/// Hydrogen (concentrations per particle, electrons included, as SCvH95 define them):
+/// N/N_p = 2/(1 + X_H + 3 X_H2), N_e/N_p = (1 − X_H2 − X_H)/(1 + X_H + 3 X_H2).
+/// Helium: N/N_α = 3/(1 + 2 X_He + X_He+), N_e/N_α = (2 − 2 X_He − X_He+)/(1 + 2 X_He + X_He+).
+fn counts(is_h: bool, x_mol: f64, x_atom: f64) -> (f64, f64) {
+    if is_h {
+        let d = 1.0 + x_atom + 3.0 * x_mol;
+        (2.0 / d, (1.0 - x_mol - x_atom).max(0.0) / d)
+    } else {
+        let d = 1.0 + 2.0 * x_mol + x_atom;
+        (3.0 / d, (2.0 - 2.0 * x_mol - x_atom).max(0.0) / d)
+    }
+}
+
+impl SpeciesTable {
+    fn build(name: &'static str, raw: &RawTable, is_h: bool) -> Result<Self, EosError> {
+        let nx = raw.isotherms.len();
+        let ny = raw
+            .isotherms
+            .iter()
+            .map(|i| i.rows.len())
+            .max()
+            .unwrap_or(0);
+        let x: Vec<f64> = raw.isotherms.iter().map(|i| i.log10_t).collect();
+        let y: Vec<f64> = (0..ny)
+            .map(|j| raw.log10_p_first + raw.log10_p_step * j as f64)
+            .collect();
+        let mut fields = vec![vec![f64::NAN; nx * ny]; NF];
+        for (i, iso) in raw.isotherms.iter().enumerate() {
+            for (j, r) in iso.rows.iter().enumerate() {
+                let n = i * ny + j;
+                let (a, e) = counts(is_h, r[COL_X_MOL], r[COL_X_ATOM]);
+                fields[F_LRHO][n] = r[COL_LOG_RHO];
+                fields[F_LS][n] = r[COL_LOG_S];
+                fields[F_LU][n] = r[COL_LOG_U];
+                fields[F_DRT][n] = r[COL_DRHO_DT];
+                fields[F_DRP][n] = r[COL_DRHO_DP];
+                fields[F_DST][n] = r[COL_DS_DT];
+                fields[F_DSP][n] = r[COL_DS_DP];
+                fields[F_A][n] = a;
+                fields[F_E][n] = e;
+            }
+        }
+        // d log U / d log T|P and d log U / d log P|T from du = T ds + (P/ρ) d ln ρ with the
+        // tabulated ρ and S derivatives (SCvH95 give no U derivative columns).
+        let mut du_dt = vec![f64::NAN; nx * ny];
+        let mut du_dp = vec![f64::NAN; nx * ny];
+        for (i, iso) in raw.isotherms.iter().enumerate() {
+            for (j, r) in iso.rows.iter().enumerate() {
+                let n = i * ny + j;
+                let t = 10f64.powf(iso.log10_t);
+                let ts = t * 10f64.powf(r[COL_LOG_S]);
+                let p_rho = 10f64.powf(r[COL_LOG_P] - r[COL_LOG_RHO]);
+                let u = 10f64.powf(r[COL_LOG_U]);
+                du_dt[n] = (ts * r[COL_DS_DT] + p_rho * r[COL_DRHO_DT]) / u;
+                du_dp[n] = (ts * r[COL_DS_DP] + p_rho * r[COL_DRHO_DP]) / u;
+            }
+        }
+        // The concentrations have no derivative columns: their node slopes (the same ones the
+        // interpolant of a, e uses) become fields of their own, so the response functions get
+        // C¹ mixing-entropy derivatives.
+        fields[F_DAT] = slopes_2d(&x, &y, &fields[F_A], 0);
+        fields[F_DAP] = slopes_2d(&x, &y, &fields[F_A], 1);
+        fields[F_DET] = slopes_2d(&x, &y, &fields[F_E], 0);
+        fields[F_DEP] = slopes_2d(&x, &y, &fields[F_E], 1);
+        // log ρ, log S and log U are Hermite-interpolated with their tabulated derivatives as
+        // node slopes, so the exact partials of ρ, s, u equal the table's derivative columns at
+        // the nodes (three-point slopes would smear the sharp H2-dissociation features across
+        // the 0.08-dex isotherm spacing).
+        let spec: Vec<FieldSpec> = (0..NF)
+            .map(|f| FieldSpec {
+                values: &fields[f],
+                slopes: match f {
+                    F_LRHO => Some((&fields[F_DRT][..], &fields[F_DRP][..])),
+                    F_LS => Some((&fields[F_DST][..], &fields[F_DSP][..])),
+                    F_LU => Some((&du_dt[..], &du_dp[..])),
+                    _ => None,
+                },
+            })
+            .collect();
+        let grid = MultiGrid::with_slopes(x, y, &spec).map_err(|e| EosError::Table {
+            table: name.to_string(),
+            line: 0,
+            reason: format!("grid: {e}"),
+        })?;
+        Ok(Self { name, grid })
+    }
+
+    #[inline]
+    fn sample(&self, log_t: f64, log_p: f64) -> Option<Sample<NF>> {
+        self.grid.eval::<NF>(log_t, log_p)
+    }
+}
+
+/// A species (or the mixture) in the common representation used for blending and mixing.
+/// `*_r` are the response derivatives (from the derivative columns), with their partials.
+#[derive(Debug, Clone, Copy, Default)]
+struct Sp {
+    ln_rho: Dpt,
+    s: Dpt,
+    u: Dpt,
+    /// Free particles per nucleus (electrons included).
+    a: Dpt,
+    /// Free electrons per nucleus.
+    e: Dpt,
+    ln_rho_p_r: f64,
+    ln_rho_t_r: f64,
+    s_p_r: Dpt,
+    s_t_r: Dpt,
+    a_p_r: Dpt,
+    a_t_r: Dpt,
+    e_p_r: Dpt,
+    e_t_r: Dpt,
+}
+
+const fn dpt(val: f64, d_ln_p: f64, d_ln_t: f64) -> Dpt {
+    Dpt {
+        val,
+        d_ln_p,
+        d_ln_t,
+    }
+}
+
+impl Sp {
+    /// From a table sample (derivatives per log10 on both axes).
+    fn from_table(q: &Sample<NF>) -> Self {
+        let (f, fx, fy) = (&q.f, &q.fx, &q.fy);
+        let l = 1.0 / LN_10;
+        let sv = (f[F_LS] * LN_10).exp();
+        let uv = (f[F_LU] * LN_10).exp();
+        let s = dpt(sv, sv * fy[F_LS], sv * fx[F_LS]);
+        let resp = |c: usize| {
+            dpt(
+                sv * f[c],
+                s.d_ln_p * f[c] + sv * fy[c] * l,
+                s.d_ln_t * f[c] + sv * fx[c] * l,
+            )
+        };
+        let lin = |c: usize| dpt(f[c] * l, fy[c] * l * l, fx[c] * l * l);
+        Self {
+            ln_rho: dpt(f[F_LRHO] * LN_10, fy[F_LRHO], fx[F_LRHO]),
+            s,
+            u: dpt(uv, uv * fy[F_LU], uv * fx[F_LU]),
+            a: dpt(f[F_A], fy[F_A] * l, fx[F_A] * l),
+            e: dpt(f[F_E], fy[F_E] * l, fx[F_E] * l),
+            ln_rho_p_r: f[F_DRP],
+            ln_rho_t_r: f[F_DRT],
+            s_p_r: resp(F_DSP),
+            s_t_r: resp(F_DST),
+            a_p_r: lin(F_DAP),
+            a_t_r: lin(F_DAT),
+            e_p_r: lin(F_DEP),
+            e_t_r: lin(F_DET),
+        }
+    }
+
+    /// From an ideal species (exact derivatives), with an entropy offset.
+    fn from_ideal(q: &IdealSpecies, s_offset: f64) -> Self {
+        let d1 = |x: &D2| dpt(x.v, x.p, x.t);
+        let rp = |x: &D2| dpt(x.p, x.pp, x.pt);
+        let rt = |x: &D2| dpt(x.t, x.pt, x.tt);
+        let mut s = d1(&q.s);
+        s.val += s_offset;
+        Self {
+            ln_rho: d1(&q.ln_rho),
+            s,
+            u: d1(&q.u),
+            a: d1(&q.particles_per_nucleus),
+            e: Dpt::default(),
+            ln_rho_p_r: q.ln_rho.p,
+            ln_rho_t_r: q.ln_rho.t,
+            s_p_r: rp(&q.s),
+            s_t_r: rt(&q.s),
+            a_p_r: rp(&q.particles_per_nucleus),
+            a_t_r: rt(&q.particles_per_nucleus),
+            e_p_r: Dpt::default(),
+            e_t_r: Dpt::default(),
+        }
+    }
+
+    /// Blend `w·tab + (1 − w)·ide` with the weight's own derivatives carried through.
+    fn blend(tab: &Sp, ide: &Sp, w: &D2) -> Sp {
+        let v = |a: Dpt, b: Dpt| {
+            let d = a.val - b.val;
+            dpt(
+                w.v * a.val + (1.0 - w.v) * b.val,
+                w.v * a.d_ln_p + (1.0 - w.v) * b.d_ln_p + w.p * d,
+                w.v * a.d_ln_t + (1.0 - w.v) * b.d_ln_t + w.t * d,
+            )
+        };
+        // Response derivative along P (`along_p`) or T of the blended exact field (qa, qb).
+        let r = |ra: Dpt, rb: Dpt, qa: Dpt, qb: Dpt, along_p: bool| {
+            let (wd, wdp, wdt) = if along_p {
+                (w.p, w.pp, w.pt)
+            } else {
+                (w.t, w.pt, w.tt)
+            };
+            let d = qa.val - qb.val;
+            dpt(
+                w.v * ra.val + (1.0 - w.v) * rb.val + wd * d,
+                w.v * ra.d_ln_p
+                    + (1.0 - w.v) * rb.d_ln_p
+                    + w.p * (ra.val - rb.val)
+                    + wdp * d
+                    + wd * (qa.d_ln_p - qb.d_ln_p),
+                w.v * ra.d_ln_t
+                    + (1.0 - w.v) * rb.d_ln_t
+                    + w.t * (ra.val - rb.val)
+                    + wdt * d
+                    + wd * (qa.d_ln_t - qb.d_ln_t),
+            )
+        };
+        let dl = tab.ln_rho.val - ide.ln_rho.val;
+        Sp {
+            ln_rho: v(tab.ln_rho, ide.ln_rho),
+            s: v(tab.s, ide.s),
+            u: v(tab.u, ide.u),
+            a: v(tab.a, ide.a),
+            e: v(tab.e, ide.e),
+            ln_rho_p_r: w.v * tab.ln_rho_p_r + (1.0 - w.v) * ide.ln_rho_p_r + w.p * dl,
+            ln_rho_t_r: w.v * tab.ln_rho_t_r + (1.0 - w.v) * ide.ln_rho_t_r + w.t * dl,
+            s_p_r: r(tab.s_p_r, ide.s_p_r, tab.s, ide.s, true),
+            s_t_r: r(tab.s_t_r, ide.s_t_r, tab.s, ide.s, false),
+            a_p_r: r(tab.a_p_r, ide.a_p_r, tab.a, ide.a, true),
+            a_t_r: r(tab.a_t_r, ide.a_t_r, tab.a, ide.a, false),
+            e_p_r: r(tab.e_p_r, ide.e_p_r, tab.e, ide.e, true),
+            e_t_r: r(tab.e_t_r, ide.e_t_r, tab.e, ide.e, false),
+        }
+    }
+}
+
+/// One mixture component: mass fraction, mass per nucleus \[g\], state.
+#[derive(Debug, Clone, Copy)]
+struct Component {
+    mass_frac: f64,
+    m_nucleus: f64,
+    sp: Sp,
+}
+
+/// Ideal mixing function g(n) = N ln N − Σ nᵢ ln nᵢ over `n` (per gram) with its exact
+/// partials and those of its response derivatives: returns (g, g_P-response, g_T-response)
+/// where the responses use `np_r`, `nt_r` (number derivatives, with partials) and the
+/// Hessian ∂²g/∂nᵢ∂nⱼ = 1/N − δᵢⱼ/nᵢ contracted with the exact `n` partials.
+fn mixing_g(n: &[Dpt], np_r: &[Dpt], nt_r: &[Dpt]) -> (Dpt, Dpt, Dpt) {
+    let total: f64 = n.iter().map(|q| q.val).sum();
+    // At most 3 components: a fixed array, no allocation in the hot path.
+    let mut keep = [0usize; 3];
+    let mut nk = 0;
+    for (i, q) in n.iter().enumerate().take(3) {
+        if q.val > 0.0 && q.val > MIX_NEGLIGIBLE * total {
+            keep[nk] = i;
+            nk += 1;
+        }
+    }
+    let keep = &keep[..nk];
+    if keep.len() < 2 {
+        return (Dpt::default(), Dpt::default(), Dpt::default());
+    }
+    let nt: f64 = keep.iter().map(|&i| n[i].val).sum();
+    let mut g = Dpt::default();
+    let mut gp = Dpt::default();
+    let mut gt = Dpt::default();
+    let sum_p: f64 = keep.iter().map(|&i| n[i].d_ln_p).sum();
+    let sum_t: f64 = keep.iter().map(|&i| n[i].d_ln_t).sum();
+    for &i in keep {
+        let gi = (nt / n[i].val).ln();
+        g.val -= n[i].val * (n[i].val / nt).ln();
+        g.d_ln_p += gi * n[i].d_ln_p;
+        g.d_ln_t += gi * n[i].d_ln_t;
+        gp.val += gi * np_r[i].val;
+        gt.val += gi * nt_r[i].val;
+        // ∂gᵢ/∂x = Σⱼ (1/N − δᵢⱼ/nᵢ) ∂nⱼ/∂x = Σ ∂n/∂x / N − ∂nᵢ/∂x / nᵢ
+        let gi_p = sum_p / nt - n[i].d_ln_p / n[i].val;
+        let gi_t = sum_t / nt - n[i].d_ln_t / n[i].val;
+        gp.d_ln_p += gi_p * np_r[i].val + gi * np_r[i].d_ln_p;
+        gp.d_ln_t += gi_t * np_r[i].val + gi * np_r[i].d_ln_t;
+        gt.d_ln_p += gi_p * nt_r[i].val + gi * nt_r[i].d_ln_p;
+        gt.d_ln_t += gi_t * nt_r[i].val + gi * nt_r[i].d_ln_t;
+    }
+    (g, gp, gt)
+}
+
+/// Additive-volume mixture with the ideal entropy of mixing (SCvH95 §5). Returns the mixture
+/// state and the particles per gram (for μ).
+fn mix(comps: &[Component]) -> (Sp, f64) {
+    let mut out = Sp::default();
+    // Volume per gram V = Σ X_k / ρ_k; φ_k = X_k/(ρ_k V).
+    let vol: f64 = comps
+        .iter()
+        .map(|c| c.mass_frac * (-c.sp.ln_rho.val).exp())
+        .sum();
+    for c in comps {
+        let phi = c.mass_frac * (-c.sp.ln_rho.val).exp() / vol;
+        out.ln_rho.d_ln_p += phi * c.sp.ln_rho.d_ln_p;
+        out.ln_rho.d_ln_t += phi * c.sp.ln_rho.d_ln_t;
+        out.ln_rho_p_r += phi * c.sp.ln_rho_p_r;
+        out.ln_rho_t_r += phi * c.sp.ln_rho_t_r;
+        let x = c.mass_frac;
+        let add = |acc: &mut Dpt, q: Dpt| {
+            acc.val += x * q.val;
+            acc.d_ln_p += x * q.d_ln_p;
+            acc.d_ln_t += x * q.d_ln_t;
+        };
+        add(&mut out.s, c.sp.s);
+        add(&mut out.u, c.sp.u);
+        add(&mut out.s_p_r, c.sp.s_p_r);
+        add(&mut out.s_t_r, c.sp.s_t_r);
+    }
+    out.ln_rho.val = -vol.ln();
+    // Numbers per gram: particles n_k = X_k a_k / m_k, electrons ε_k = X_k e_k / m_k.
+    let scale = |q: Dpt, f: f64| dpt(q.val * f, q.d_ln_p * f, q.d_ln_t * f);
+    let mut n = [Dpt::default(); 3];
+    let mut np = [Dpt::default(); 3];
+    let mut nt = [Dpt::default(); 3];
+    let mut e = [Dpt::default(); 3];
+    let mut ep = [Dpt::default(); 3];
+    let mut et = [Dpt::default(); 3];
+    let k = comps.len().min(3);
+    let mut particles = 0.0;
+    for (i, c) in comps.iter().take(k).enumerate() {
+        let f = c.mass_frac / c.m_nucleus;
+        n[i] = scale(c.sp.a, f);
+        np[i] = scale(c.sp.a_p_r, f);
+        nt[i] = scale(c.sp.a_t_r, f);
+        let (ce, cep, cet) = ramp_electrons(c.sp.e, c.sp.e_p_r, c.sp.e_t_r);
+        e[i] = scale(ce, f);
+        ep[i] = scale(cep, f);
+        et[i] = scale(cet, f);
+        particles += n[i].val;
+    }
+    let (g1, g1p, g1t) = mixing_g(&n[..k], &np[..k], &nt[..k]);
+    let (g2, g2p, g2t) = mixing_g(&e[..k], &ep[..k], &et[..k]);
+    let kb = K_BOLTZMANN_CGS;
+    let acc = |a: &mut Dpt, p: Dpt, q: Dpt| {
+        a.val += kb * (p.val - q.val);
+        a.d_ln_p += kb * (p.d_ln_p - q.d_ln_p);
+        a.d_ln_t += kb * (p.d_ln_t - q.d_ln_t);
+    };
+    acc(&mut out.s, g1, g2);
+    acc(&mut out.s_p_r, g1p, g2p);
+    acc(&mut out.s_t_r, g1t, g2t);
+    (out, particles)
+}
+
+/// The quintic smoothstep 6u⁵ − 15u⁴ + 10u³ of u = (x − lo)/width (0 below, 1 above; C²),
+/// as (value, d/dx, d²/dx²).
+fn smootherstep(x: f64, lo: f64, width: f64) -> (f64, f64, f64) {
+    let u = (x - lo) / width;
+    if u <= 0.0 {
+        (0.0, 0.0, 0.0)
+    } else if u >= 1.0 {
+        (1.0, 0.0, 0.0)
+    } else {
+        let v = u * u * u * (10.0 - 15.0 * u + 6.0 * u * u);
+        let d = 30.0 * u * u * (1.0 - u) * (1.0 - u) / width;
+        let dd = 60.0 * u * (1.0 - u) * (1.0 - 2.0 * u) / (width * width);
+        (v, d, dd)
+    }
+}
+
+/// Table weight w = S_p · [1 − (1 − S_t)(1 − S_q)] with S_p = S((log P − 4.0)/0.6),
+/// S_t = S((log T − 2.10)/0.16), S_q = S((log P − 5)/1) and S the quintic smoothstep: the
+/// low-T blend acts only below 1 bar (above it the table alone is used from log T = 2.10 up,
+/// so that e.g. Jupiter's 165 K at 1 bar is pure table), with partials.
+fn table_weight(log_p: f64, log_t: f64) -> D2 {
+    let l = 1.0 / LN_10;
+    let in_p = |(v, d, dd): (f64, f64, f64)| D2 {
+        v,
+        p: d * l,
+        pp: dd * l * l,
+        ..D2::default()
+    };
+    let sp = in_p(smootherstep(log_p, LOG10_P_TABLE_MIN, LOG10_P_BLEND_WIDTH));
+    let sq = in_p(smootherstep(
+        log_p,
+        LOG10_P_T_BLEND_END - LOG10_P_T_BLEND_TAPER,
+        LOG10_P_T_BLEND_TAPER,
+    ));
+    let (v, d, dd) = smootherstep(log_t, LOG10_T_TABLE_MIN, LOG10_T_BLEND_WIDTH);
+    let st = D2 {
+        v,
+        t: d * l,
+        tt: dd * l * l,
+        ..D2::default()
+    };
+    // 1 − (1 − S_t)(1 − S_q) is exactly 1 when either factor is (no round-off below 1).
+    let one = D2::constant(1.0);
+    sp * (one - (one - st) * (one - sq))
+}
+
+/// The embedded tables, parsed once.
+#[derive(Debug)]
+struct Tables {
+    h_i: SpeciesTable,
+    he: SpeciesTable,
+    h_p1: SpeciesTable,
+    h_p2: SpeciesTable,
+    coexistence: Vec<CoexistencePoint>,
+    s_offset_h: f64,
+    s_offset_he: f64,
+}
+
+/// The embedded files: (name, text).
+const FILES: [(&str, &str); 6] = [
+    ("H_TAB_I.A", include_str!("../data/scvh95/H_TAB_I.A")),
+    ("HE_TAB_I.A", include_str!("../data/scvh95/HE_TAB_I.A")),
+    ("H_TAB_P1.A", include_str!("../data/scvh95/H_TAB_P1.A")),
+    ("H_TAB_P2.A", include_str!("../data/scvh95/H_TAB_P2.A")),
+    ("RHO_CRIT", include_str!("../data/scvh95/RHO_CRIT")),
+    ("README.scvh", include_str!("../data/scvh95/README.scvh")),
+];
+const SHA256SUMS: &str = include_str!("../data/scvh95/SHA256SUMS");
+
+/// Verifies `files` against a `sha256sum`-format list: every file listed, every hash equal.
+pub fn verify_checksums(sums: &str, files: &[(&str, &str)]) -> Result<(), EosError> {
+    for (name, text) in files {
+        let listed = sums.lines().find_map(|l| {
+            let mut it = l.split_whitespace();
+            let h = it.next()?;
+            let n = it.next()?;
+            (n.trim_start_matches('*') == *name).then_some(h)
+        });
+        let Some(expected) = listed else {
+            return Err(EosError::Table {
+                table: (*name).to_string(),
+                line: 0,
+                reason: "not listed in SHA256SUMS".into(),
+            });
+        };
+        let got: String = Sha256::digest(text.as_bytes())
+            .iter()
+            .map(|b| format!("{b:02x}"))
+            .collect();
+        if !got.eq_ignore_ascii_case(expected) {
+            return Err(EosError::Table {
+                table: (*name).to_string(),
+                line: 0,
+                reason: format!("SHA-256 {got} does not match SHA256SUMS ({expected})"),
+            });
+        }
+    }
+    Ok(())
+}
+
+impl Tables {
+    fn load() -> Result<Self, EosError> {
+        verify_checksums(SHA256SUMS, &FILES)?;
+        let h_i = SpeciesTable::build("H_TAB_I.A", &parse_table("H_TAB_I.A", FILES[0].1)?, true)?;
+        let he = SpeciesTable::build("HE_TAB_I.A", &parse_table("HE_TAB_I.A", FILES[1].1)?, false)?;
+        let h_p1 =
+            SpeciesTable::build("H_TAB_P1.A", &parse_table("H_TAB_P1.A", FILES[2].1)?, true)?;
+        let h_p2 =
+            SpeciesTable::build("H_TAB_P2.A", &parse_table("H_TAB_P2.A", FILES[3].1)?, true)?;
+        let coexistence = parse_rho_crit("RHO_CRIT", FILES[4].1)?;
+        let s_offset_h = s_offset(&h_i, ideal::hydrogen)?;
+        let s_offset_he = s_offset(&he, ideal::helium)?;
+        Ok(Self {
+            h_i,
+            he,
+            h_p1,
+            h_p2,
+            coexistence,
+            s_offset_h,
+            s_offset_he,
+        })
+    }
+}
+
+/// Table entropy minus ideal entropy at (log P, log T) = (4.0, [`LOG10_T_S_MATCH`]).
+fn s_offset(
+    table: &SpeciesTable,
+    ideal_fn: impl Fn(f64, f64) -> IdealSpecies,
+) -> Result<f64, EosError> {
+    let (lp, lt) = (LOG10_P_TABLE_MIN, LOG10_T_S_MATCH);
+    let q = table.sample(lt, lp).ok_or_else(|| EosError::Table {
+        table: table.name.to_string(),
+        line: 0,
+        reason: format!("no entry at log P = {lp}, log T = {lt} for the entropy match"),
+    })?;
+    let ide = ideal_fn(lp * LN_10, lt * LN_10);
+    Ok(10f64.powf(q.f[F_LS]) - ide.s.v)
+}
+
+/// The SCvH95 EOS with its ideal-gas extension. Immutable, `Send + Sync`; cloning shares the
+/// parsed tables.
+#[derive(Debug, Clone)]
+pub struct Scvh95 {
+    tables: Arc<Tables>,
+    opts: Scvh95Options,
+}
+
+impl Scvh95 {
+    /// Verifies the embedded tables' checksums, parses them and builds the interpolants
+    /// (a few milliseconds). Default options.
+    pub fn new() -> Result<Self, EosError> {
+        Self::with_options(Scvh95Options::default())
+    }
+
+    /// As [`Scvh95::new`] with the given options.
+    pub fn with_options(opts: Scvh95Options) -> Result<Self, EosError> {
+        Ok(Self {
+            tables: Arc::new(Tables::load()?),
+            opts,
+        })
+    }
+
+    /// The same tables with other options (cheap: shares the parsed tables).
+    pub fn with_shared_tables(&self, opts: Scvh95Options) -> Self {
+        Self {
+            tables: Arc::clone(&self.tables),
+            opts,
+        }
+    }
+
+    /// The options.
+    pub fn options(&self) -> Scvh95Options {
+        self.opts
+    }
+
+    /// Entropy offsets (table − ideal) of the H and He ideal gases \[erg g⁻¹ K⁻¹\].
+    pub fn ideal_entropy_offsets(&self) -> (f64, f64) {
+        (self.tables.s_offset_h, self.tables.s_offset_he)
+    }
+
+    /// The PPT transition pressure log10 P at log10 T (README §3): 11.75 at and above the
+    /// critical log T = 4.18, linear interpolation in `RHO_CRIT` below; `None` outside
+    /// 3.54 ≤ log T < 4.82.
+    pub fn ppt_transition_log10_p(&self, log10_t: f64) -> Option<f64> {
+        let c = &self.tables.coexistence;
+        if !(3.54..4.82).contains(&log10_t) {
+            return None;
+        }
+        if log10_t >= 4.18 {
+            return Some(11.75);
+        }
+        let k = c.windows(2).position(|w| log10_t <= w[1].log10_t)?;
+        let (a, b) = (c[k], c[k + 1]);
+        let f = (log10_t - a.log10_t) / (b.log10_t - a.log10_t);
+        Some(a.log10_p + f * (b.log10_p - a.log10_p))
+    }
+
+    /// Which hydrogen table (log10 T, log10 P) uses under the current options.
+    pub fn hydrogen_table(&self, log10_t: f64, log10_p: f64) -> HydrogenTable {
+        if self.opts.ppt == PptTreatment::PhaseTables && log10_p > 10.5 && log10_p < 14.1 {
+            if let Some(pt) = self.ppt_transition_log10_p(log10_t) {
+                return if log10_p < pt {
+                    HydrogenTable::Phase1
+                } else {
+                    HydrogenTable::Phase2
+                };
+            }
+        }
+        HydrogenTable::Interpolated
+    }
+
+    fn h_species_table(&self, log10_t: f64, log10_p: f64) -> &SpeciesTable {
+        match self.hydrogen_table(log10_t, log10_p) {
+            HydrogenTable::Interpolated => &self.tables.h_i,
+            HydrogenTable::Phase1 => &self.tables.h_p1,
+            HydrogenTable::Phase2 => &self.tables.h_p2,
+        }
+    }
+
+    /// [`Eos::eval_rho_t`] with ρ \[g cm⁻³\] and T \[K\] given linearly; rejects ρ ≤ 0, T ≤ 0 and
+    /// non-finite values with [`EosError::InvalidInput`].
+    pub fn eval_rho_t_cgs(
+        &self,
+        comp: &Composition,
+        rho_cgs: f64,
+        t_k: f64,
+    ) -> Result<EosState, EosError> {
+        for (what, value) in [("rho", rho_cgs), ("t", t_k)] {
+            if !(value.is_finite() && value > 0.0) {
+                return Err(EosError::InvalidInput {
+                    eos: ID,
+                    what,
+                    value,
+                });
+            }
+        }
+        self.eval_rho_t(comp, rho_cgs.ln(), t_k.ln())
+    }
+
+    fn out_of_domain(&self, log_p: f64, log_t: f64, y: f64, reason: String) -> EosError {
+        EosError::OutOfDomain {
+            eos: ID,
+            log10_p: log_p,
+            log10_t: log_t,
+            y,
+            reason,
+        }
+    }
+
+    /// The H/He(/Z) state at (ln P, ln T).
+    fn state(&self, comp: &Composition, ln_p: f64, ln_t: f64) -> Result<EosState, EosError> {
+        check_composition(comp)?;
+        let log_p = ln_p / LN_10;
+        let log_t = ln_t / LN_10;
+        let (y_he, z_sep) = match self.opts.metals {
+            MetalTreatment::AsHelium => (comp.y + comp.z, 0.0),
+            MetalTreatment::AdditiveVolume { .. } => (comp.y, comp.z),
+        };
+        if !(LOG10_T_MIN..=LOG10_T_MAX).contains(&log_t) {
+            return Err(self.out_of_domain(
+                log_p,
+                log_t,
+                y_he,
+                format!("log T outside [{LOG10_T_MIN}, {LOG10_T_MAX}]"),
+            ));
+        }
+        let w = table_weight(log_p, log_t);
+        let use_table = w.v > 0.0;
+        let use_ideal = w.v < 1.0;
+        if use_ideal {
+            if log_p > LOG10_P_IDEAL_MAX {
+                return Err(self.out_of_domain(
+                    log_p,
+                    log_t,
+                    y_he,
+                    format!(
+                        "log P > {LOG10_P_IDEAL_MAX} outside the tables, where the ideal-gas \
+                         extension is not valid"
+                    ),
+                ));
+            }
+            let x_e = ideal::h_ionisation_estimate(ln_p, ln_t);
+            if x_e > IONISATION_MAX {
+                return Err(self.out_of_domain(
+                    log_p,
+                    log_t,
+                    y_he,
+                    format!(
+                        "below the tables' pressure range and hot: Saha H ionisation {x_e:.2e} > \
+                         {IONISATION_MAX:e}, and the ideal-gas extension has no ions"
+                    ),
+                ));
+            }
+        }
+        let table_sample = |t: &SpeciesTable| {
+            t.sample(log_t, log_p).ok_or_else(|| {
+                self.out_of_domain(
+                    log_p,
+                    log_t,
+                    y_he,
+                    format!(
+                        "outside table {} (above the isotherm's maximum pressure, or outside \
+                         its range)",
+                        t.name
+                    ),
+                )
+            })
+        };
+        let mut h = Sp::default();
+        let mut he = Sp::default();
+        let need_h = comp.x > 0.0;
+        let need_he = y_he > 0.0;
+        if use_table {
+            if need_h {
+                h = Sp::from_table(&table_sample(self.h_species_table(log_t, log_p))?);
+            }
+            if need_he {
+                he = Sp::from_table(&table_sample(&self.tables.he)?);
+            }
+        }
+        if use_ideal {
+            if need_h {
+                let hi = Sp::from_ideal(&ideal::hydrogen(ln_p, ln_t), self.tables.s_offset_h);
+                h = if use_table {
+                    Sp::blend(&h, &hi, &w)
+                } else {
+                    hi
+                };
+            }
+            if need_he {
+                let hei = Sp::from_ideal(&ideal::helium(ln_p, ln_t), self.tables.s_offset_he);
+                he = if use_table {
+                    Sp::blend(&he, &hei, &w)
+                } else {
+                    hei
+                };
+            }
+        }
+        let mut comps = [Component {
+            mass_frac: 0.0,
+            m_nucleus: 1.0,
+            sp: Sp::default(),
+        }; 3];
+        let mut nc = 0;
+        if need_h {
+            comps[nc] = Component {
+                mass_frac: comp.x,
+                m_nucleus: M_HYDROGEN_CGS,
+                sp: h,
+            };
+            nc += 1;
+        }
+        if need_he {
+            comps[nc] = Component {
+                mass_frac: y_he,
+                m_nucleus: M_HELIUM_CGS,
+                sp: he,
+            };
+            nc += 1;
+        }
+        if let MetalTreatment::AdditiveVolume { mu_z, rho0_cgs } = self.opts.metals {
+            if z_sep > 0.0 {
+                comps[nc] = Component {
+                    mass_frac: z_sep,
+                    m_nucleus: mu_z * M_U_CGS,
+                    sp: Sp::from_ideal(&ideal::noble_abel(ln_p, ln_t, mu_z, rho0_cgs), 0.0),
+                };
+                nc += 1;
+            }
+        }
+        let (m, particles) = mix(&comps[..nc]);
+        let st = finish(&m, particles, ln_p, ln_t, w.v);
+        validate(&st).map_err(|what| {
+            self.out_of_domain(log_p, log_t, y_he, format!("non-physical result: {what}"))
+        })?;
+        Ok(st)
+    }
+}
+
+/// Mass fractions must be finite, non-negative and sum to 1 (to 1e-6).
+fn check_composition(c: &Composition) -> Result<(), EosError> {
+    let bad = |reason: String| EosError::Composition {
+        eos: ID,
+        x: c.x,
+        y: c.y,
+        z: c.z,
+        reason,
+    };
+    for v in [c.x, c.y, c.z] {
+        if !(v.is_finite() && v >= 0.0) {
+            return Err(bad("mass fractions must be finite and non-negative".into()));
+        }
+    }
+    let sum = c.x + c.y + c.z;
+    if (sum - 1.0).abs() > 1e-6 {
+        return Err(bad(format!("X + Y + Z = {sum} ≠ 1")));
+    }
+    Ok(())
+}
+
+/// Response functions from the mixture's derivatives (module docs give the relations).
+fn finish(m: &Sp, particles_per_gram: f64, ln_p: f64, ln_t: f64, frac_table: f64) -> EosState {
+    let chi_rho = 1.0 / m.ln_rho_p_r;
+    let chi_t = -m.ln_rho_t_r / m.ln_rho_p_r;
+    let (sp, st) = (m.s_p_r, m.s_t_r);
+    let grad = -sp.val / st.val;
+    let grad_ad = dpt(
+        grad,
+        -(sp.d_ln_p * st.val - sp.val * st.d_ln_p) / (st.val * st.val),
+        -(sp.d_ln_t * st.val - sp.val * st.d_ln_t) / (st.val * st.val),
+    );
+    let cp = st.val;
+    let p_over_rho_t = (ln_p - m.ln_rho.val - ln_t).exp();
+    let cv = cp - p_over_rho_t * chi_t * chi_t / chi_rho;
+    let gamma1 = chi_rho / (1.0 - chi_t * grad);
+    EosState {
+        ln_p,
+        ln_t,
+        ln_rho: m.ln_rho,
+        s: m.s,
+        u: m.u,
+        grad_ad,
+        chi_rho,
+        chi_t,
+        cp,
+        cv,
+        gamma1,
+        mu: 1.0 / (particles_per_gram * M_U_CGS),
+        frac_table,
+    }
+}
+
+/// Finite values; c_p > c_v > 0; 0 < ∇_ad < 1; χ_ρ > 0.
+fn validate(s: &EosState) -> Result<(), String> {
+    let all = [
+        s.ln_rho.val,
+        s.ln_rho.d_ln_p,
+        s.ln_rho.d_ln_t,
+        s.s.val,
+        s.s.d_ln_p,
+        s.s.d_ln_t,
+        s.u.val,
+        s.u.d_ln_p,
+        s.u.d_ln_t,
+        s.grad_ad.val,
+        s.grad_ad.d_ln_p,
+        s.grad_ad.d_ln_t,
+        s.chi_rho,
+        s.chi_t,
+        s.cp,
+        s.cv,
+        s.gamma1,
+        s.mu,
+    ];
+    if all.iter().any(|v| !v.is_finite()) {
+        return Err("a non-finite value".into());
+    }
+    if !(s.cp > s.cv && s.cv > 0.0) {
+        return Err(format!("c_p = {:e}, c_v = {:e}", s.cp, s.cv));
+    }
+    if !(s.grad_ad.val > 0.0 && s.grad_ad.val < 1.0) {
+        return Err(format!("grad_ad = {}", s.grad_ad.val));
+    }
+    if s.chi_rho <= 0.0 {
+        return Err(format!("chi_rho = {}", s.chi_rho));
+    }
+    Ok(())
+}
+
+impl Eos for Scvh95 {
+    fn id(&self) -> &'static str {
+        ID
+    }
+
+    fn eval_pt(&self, comp: &Composition, ln_p: f64, ln_t: f64) -> Result<EosState, EosError> {
+        for (what, value) in [("ln_p", ln_p), ("ln_t", ln_t)] {
+            if !value.is_finite() {
+                return Err(EosError::InvalidInput {
+                    eos: ID,
+                    what,
+                    value,
+                });
+            }
+        }
+        self.state(comp, ln_p, ln_t)
+    }
+
+    /// Safeguarded Newton on ln P with the exact ∂ln ρ/∂ln P, started from the ideal gas with
+    /// the composition's molecular μ; a step that leaves the domain is halved (up to 30 times)
+    /// before giving up.
+    fn eval_rho_t(&self, comp: &Composition, ln_rho: f64, ln_t: f64) -> Result<EosState, EosError> {
+        for (what, value) in [("ln_rho", ln_rho), ("ln_t", ln_t)] {
+            if !value.is_finite() {
+                return Err(EosError::InvalidInput {
+                    eos: ID,
+                    what,
+                    value,
+                });
+            }
+        }
+        let fail = |reason: String| EosError::Inversion {
+            eos: ID,
+            log10_rho: ln_rho / LN_10,
+            log10_t: ln_t / LN_10,
+            reason,
+        };
+        let mu0 = ideal::mu_molecular(comp.x, comp.y, comp.z, 4.0);
+        let mut ln_p = ln_rho + ln_t + (K_BOLTZMANN_CGS / (mu0 * M_U_CGS)).ln();
+        let mut st = self.eval_pt(comp, ln_p, ln_t)?;
+        for _ in 0..50 {
+            let f = st.ln_rho.val - ln_rho;
+            if f.abs() < 1e-11 {
+                return Ok(st);
+            }
+            let d = st.ln_rho.d_ln_p;
+            if !(d.is_finite() && d > 0.0) {
+                return Err(fail(format!("d ln rho / d ln P = {d} is not positive")));
+            }
+            let mut step = (-f / d).clamp(-3.0, 3.0);
+            let mut next = None;
+            for _ in 0..30 {
+                match self.eval_pt(comp, ln_p + step, ln_t) {
+                    Ok(s) => {
+                        next = Some(s);
+                        break;
+                    }
+                    Err(_) => step *= 0.5,
+                }
+            }
+            let Some(s) = next else {
+                return Err(fail(format!(
+                    "Newton step from log10 P = {:.4} leaves the domain",
+                    ln_p / LN_10
+                )));
+            };
+            ln_p += step;
+            st = s;
+        }
+        Err(fail("Newton did not converge in 50 iterations".into()))
+    }
+}

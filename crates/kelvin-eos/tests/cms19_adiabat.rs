@@ -164,7 +164,11 @@ fn scvh95_and_cms19_densities_agree_along_a_jupiter_adiabat() {
     .unwrap();
     let (median, max) = compare("SCvH95 (H_TAB_I, smoothed PPT)", &smooth, &comp, &pts);
     // For information: the default, with the plasma-phase-transition tables.
-    let ppt = Scvh95::new().unwrap();
+    let ppt = Scvh95::with_options(Scvh95Options {
+        ppt: PptTreatment::PhaseTables,
+        ..Scvh95Options::default()
+    })
+    .unwrap();
     let (median_ppt, max_ppt) = compare("SCvH95 (PPT phase tables)", &ppt, &comp, &pts);
     println!(
         "summary: smoothed median {:.2} % max {:.2} %; PPT median {:.2} % max {:.2} %",

@@ -1,0 +1,352 @@
+//! Running a grid in parallel.
+
+use crate::error::GridError;
+use crate::output::Journal;
+use crate::spec::{GridSpec, RunPoint};
+use crate::table::{GridRow, GridTable, RunStatus};
+use indicatif::{ProgressBar, ProgressDrawTarget, ProgressStyle};
+use rayon::prelude::*;
+use std::collections::BTreeMap;
+use std::io::IsTerminal as _;
+use std::panic::{catch_unwind, AssertUnwindSafe};
+use std::path::PathBuf;
+use std::sync::atomic::{AtomicBool, AtomicU64, Ordering};
+use std::sync::Mutex;
+use std::time::Instant;
+
+/// What a runner returns for a successful run.
+#[derive(Debug, Clone, Default)]
+pub struct RunResult {
+    /// `(age_gyr, [(column, value)])` for each sample age the run reached. Ages must be taken
+    /// from [`RunPoint::ages_gyr`] (compared bit for bit); every requested column must be
+    /// present at each returned age (extra columns are ignored). An age the run did not reach
+    /// (it stopped earlier) is simply left out: its row then has empty sample values and the
+    /// run's `stop_reason`.
+    pub samples: Vec<(f64, Vec<(String, f64)>)>,
+    /// Why the run stopped (e.g. `max_age`, `envelope_lost`).
+    pub stop_reason: String,
+    /// Number of accepted time steps.
+    pub steps: u64,
+    /// Wall time of the run (s) as measured by the runner; `None` lets the grid measure the
+    /// runner call itself (which it always does for failed runs).
+    pub wall_s: Option<f64>,
+}
+
+/// Options of [`run_grid`].
+#[derive(Debug, Clone)]
+pub struct RunOptions {
+    /// Worker threads (`--jobs`), ≥ 1. The output does not depend on it.
+    pub jobs: usize,
+    /// `Some((k, n))` runs only the runs with `run_id % n == k` (`--shard k/n`, 0 ≤ k < n).
+    pub shard: Option<(u64, u64)>,
+    /// Rows already computed (`--resume`, from [`crate::GridOutput::load_existing`]): their
+    /// runs are not run again and their rows are copied into the result. Must match the spec
+    /// (checked).
+    pub resume_from: Option<GridTable>,
+    /// With `resume_from`: run again the runs recorded as failed (default `false`: skip
+    /// every run already present).
+    pub retry_failed: bool,
+    /// Show a progress bar on stderr (it is hidden anyway when stderr is not a terminal).
+    pub progress: bool,
+    /// Record wall time in the `wall_s` column (default `true`). With `false` (`--no-timing`)
+    /// the column is empty, so two executions of one grid give byte-identical files.
+    pub record_wall_time: bool,
+    /// Journal file to which each finished run's rows are appended (crash safety; normally
+    /// [`crate::GridOutput::journal_path`]). Without `resume_from` it is started afresh;
+    /// with it, appended to.
+    pub journal: Option<PathBuf>,
+}
+
+impl Default for RunOptions {
+    fn default() -> Self {
+        RunOptions {
+            jobs: std::thread::available_parallelism()
+                .map(|n| n.get())
+                .unwrap_or(1),
+            shard: None,
+            resume_from: None,
+            retry_failed: false,
+            progress: false,
+            record_wall_time: true,
+            journal: None,
+        }
+    }
+}
+
+/// Parses `--shard K/N` (`0 ≤ K < N`), e.g. `"3/8"`.
+pub fn parse_shard(s: &str) -> Result<(u64, u64), GridError> {
+    let bad = |reason: String| GridError::InvalidOption {
+        option: "--shard",
+        reason,
+    };
+    let (k, n) = s
+        .split_once('/')
+        .ok_or_else(|| bad(format!("`{s}` is not of the form K/N (e.g. 0/4)")))?;
+    let k: u64 = k
+        .trim()
+        .parse()
+        .map_err(|_| bad(format!("K = `{k}` is not a non-negative integer")))?;
+    let n: u64 = n
+        .trim()
+        .parse()
+        .map_err(|_| bad(format!("N = `{n}` is not a positive integer")))?;
+    check_shard(k, n)?;
+    Ok((k, n))
+}
+
+fn check_shard(k: u64, n: u64) -> Result<(), GridError> {
+    if n == 0 || k >= n {
+        return Err(GridError::InvalidOption {
+            option: "--shard",
+            reason: format!("{k}/{n}: need N >= 1 and 0 <= K < N (K is zero-based)"),
+        });
+    }
+    Ok(())
+}
+
+/// The runner's signature: one run from its [`RunPoint`]; `Err(message)` records a failed
+/// run. It is called from several threads at once.
+pub type Runner<'a> = dyn Fn(&RunPoint) -> Result<RunResult, String> + Sync + 'a;
+
+/// Runs the grid (or one shard of it) in parallel and returns its table.
+///
+/// Runs are distributed over a rayon pool of `opts.jobs` threads. Every run gives one row
+/// per sample age; a run whose runner returns `Err`, panics, or breaks the [`RunResult`]
+/// contract is recorded as `failed` with its message, and the grid goes on. The rows are
+/// sorted by (`run_id`, `age_gyr`), so the table is the same, bit for bit, whatever `jobs`
+/// is, apart from the `wall_s` column (see [`RunOptions::record_wall_time`] and
+/// [`GridTable::same_results`]).
+///
+/// Errors: `jobs == 0`, a bad shard, `resume_from` inconsistent with the spec, the journal
+/// cannot be written (then the remaining runs are not started), the thread pool cannot be
+/// built.
+pub fn run_grid(
+    spec: &GridSpec,
+    opts: &RunOptions,
+    runner: &Runner<'_>,
+) -> Result<GridTable, GridError> {
+    if opts.jobs == 0 {
+        return Err(GridError::InvalidOption {
+            option: "--jobs",
+            reason: "must be at least 1".into(),
+        });
+    }
+    if let Some((k, n)) = opts.shard {
+        check_shard(k, n)?;
+    }
+    let in_shard = |id: u64| match opts.shard {
+        Some((k, n)) => id % n == k,
+        None => true,
+    };
+    let layout = GridTable::empty_for(spec);
+
+    // Existing rows of this shard.
+    let mut done: BTreeMap<u64, Vec<GridRow>> = BTreeMap::new();
+    if let Some(existing) = &opts.resume_from {
+        existing.check_against(spec)?;
+        for (id, rows) in existing.by_run() {
+            if !in_shard(id) {
+                return Err(GridError::Conflict {
+                    run_id: id,
+                    reason: format!(
+                        "the existing output holds a run of another shard than {:?}",
+                        opts.shard
+                    ),
+                });
+            }
+            let failed = rows.iter().any(|r| r.status == RunStatus::Failed);
+            if !(failed && opts.retry_failed) {
+                done.insert(id, rows);
+            }
+        }
+    }
+    let todo: Vec<u64> = (0..spec.n_runs())
+        .filter(|&id| in_shard(id) && !done.contains_key(&id))
+        .collect();
+
+    let journal = match &opts.journal {
+        None => None,
+        Some(p) if opts.resume_from.is_some() => Some(Journal::open_append(p, &layout)?),
+        Some(p) => Some(Journal::create(p, &layout)?),
+    };
+
+    let total = todo.len() as u64;
+    let bar = if opts.progress && std::io::stderr().is_terminal() {
+        ProgressBar::with_draw_target(Some(total), ProgressDrawTarget::stderr())
+    } else {
+        ProgressBar::hidden()
+    };
+    if let Ok(style) =
+        ProgressStyle::with_template("{bar:30} {pos}/{len} done, {msg}, ETA {eta} ({elapsed})")
+    {
+        bar.set_style(style);
+    }
+    let failed = AtomicU64::new(0);
+    let finished = AtomicU64::new(0);
+    let stop = AtomicBool::new(false);
+    let journal_error: Mutex<Option<GridError>> = Mutex::new(None);
+    let set_msg = |bar: &ProgressBar| {
+        let f = finished.load(Ordering::Relaxed);
+        bar.set_message(format!(
+            "{} failed, {} remaining{}",
+            failed.load(Ordering::Relaxed),
+            total.saturating_sub(f),
+            if done.is_empty() {
+                String::new()
+            } else {
+                format!(", {} resumed", done.len())
+            }
+        ));
+    };
+    set_msg(&bar);
+
+    let pool = rayon::ThreadPoolBuilder::new()
+        .num_threads(opts.jobs)
+        .build()
+        .map_err(|source| GridError::ThreadPool {
+            jobs: opts.jobs,
+            source,
+        })?;
+    let results: Vec<Option<Vec<GridRow>>> = pool.install(|| {
+        todo.par_iter()
+            .with_max_len(1)
+            .map(|&id| {
+                if stop.load(Ordering::Relaxed) {
+                    return None;
+                }
+                let rows = execute(spec, id, runner, opts.record_wall_time);
+                if let Some(j) = &journal {
+                    if let Err(e) = j.record(&rows) {
+                        stop.store(true, Ordering::Relaxed);
+                        if let Ok(mut slot) = journal_error.lock() {
+                            slot.get_or_insert(e);
+                        }
+                    }
+                }
+                if rows.first().map(|r| r.status) == Some(RunStatus::Failed) {
+                    failed.fetch_add(1, Ordering::Relaxed);
+                }
+                finished.fetch_add(1, Ordering::Relaxed);
+                set_msg(&bar);
+                bar.inc(1);
+                Some(rows)
+            })
+            .collect()
+    });
+    bar.finish_and_clear();
+    if let Ok(mut slot) = journal_error.lock() {
+        if let Some(e) = slot.take() {
+            return Err(e);
+        }
+    }
+
+    for rows in results.into_iter().flatten() {
+        if let Some(first) = rows.first() {
+            done.insert(first.run_id, rows);
+        }
+    }
+    let mut table = layout;
+    table.rows = done.into_values().flatten().collect();
+    table.sort();
+    Ok(table)
+}
+
+/// Runs one point and turns the outcome into its rows (never fails).
+fn execute(spec: &GridSpec, id: u64, runner: &Runner<'_>, record_wall_time: bool) -> Vec<GridRow> {
+    let Some(point) = spec.run(id) else {
+        return Vec::new();
+    };
+    let t0 = Instant::now();
+    let outcome = catch_unwind(AssertUnwindSafe(|| runner(&point)));
+    let measured = t0.elapsed().as_secs_f64();
+    let outcome = match outcome {
+        Ok(r) => r,
+        Err(payload) => {
+            let msg = payload
+                .downcast_ref::<&str>()
+                .map(|s| s.to_string())
+                .or_else(|| payload.downcast_ref::<String>().cloned())
+                .unwrap_or_else(|| "non-string panic payload".into());
+            Err(format!("runner panicked: {msg}"))
+        }
+    };
+    let outcome = outcome.and_then(|r| check_result(&point, r));
+    let values: Vec<_> = point.values.iter().map(|(_, v)| v.clone()).collect();
+    let n_cols = point.columns.len();
+    match outcome {
+        Ok((r, table)) => {
+            let wall = record_wall_time.then(|| r.wall_s.unwrap_or(measured));
+            point
+                .ages_gyr
+                .iter()
+                .zip(table)
+                .map(|(&age, samples)| GridRow {
+                    run_id: id,
+                    axis_values: values.clone(),
+                    age_gyr: age,
+                    samples: samples.unwrap_or_else(|| vec![None; n_cols]),
+                    status: RunStatus::Ok,
+                    error: String::new(),
+                    stop_reason: r.stop_reason.clone(),
+                    steps: Some(r.steps),
+                    wall_s: wall,
+                })
+                .collect()
+        }
+        Err(msg) => point
+            .ages_gyr
+            .iter()
+            .map(|&age| GridRow {
+                run_id: id,
+                axis_values: values.clone(),
+                age_gyr: age,
+                samples: vec![None; n_cols],
+                status: RunStatus::Failed,
+                error: msg.clone(),
+                stop_reason: String::new(),
+                steps: None,
+                wall_s: record_wall_time.then_some(measured),
+            })
+            .collect(),
+    }
+}
+
+type SampleTable = Vec<Option<Vec<Option<f64>>>>;
+
+/// Maps the runner's samples onto the requested (age, column) layout, enforcing the
+/// [`RunResult`] contract.
+fn check_result(point: &RunPoint, r: RunResult) -> Result<(RunResult, SampleTable), String> {
+    let mut table: SampleTable = vec![None; point.ages_gyr.len()];
+    for (age, vals) in &r.samples {
+        let Some(i) = point
+            .ages_gyr
+            .iter()
+            .position(|a| a.to_bits() == age.to_bits())
+        else {
+            return Err(format!(
+                "runner contract: returned a sample at age {age:?} Gyr, not one of sample.ages_gyr {:?}",
+                point.ages_gyr
+            ));
+        };
+        let Some(slot) = table.get_mut(i) else {
+            continue;
+        };
+        if slot.is_some() {
+            return Err(format!("runner contract: returned age {age:?} Gyr twice"));
+        }
+        let mut row = Vec::with_capacity(point.columns.len());
+        for c in &point.columns {
+            let v = vals.iter().find(|(k, _)| k == c).map(|(_, v)| *v);
+            match v {
+                Some(x) => row.push(Some(x)),
+                None => {
+                    return Err(format!(
+                        "runner contract: no value for column `{c}` at age {age:?} Gyr"
+                    ))
+                }
+            }
+        }
+        *slot = Some(row);
+    }
+    Ok((r, table))
+}
