@@ -1,7 +1,6 @@
 //! `kelvin`: command-line front end of the kelvin planet-evolution code.
 
 use clap::{Parser, Subcommand};
-use std::error::Error as _;
 use std::process::ExitCode;
 
 mod cmd_eos;

@@ -202,7 +202,7 @@ impl Documented for EosConfig {
         FieldDoc {
             key: "metals",
             unit: "-",
-            doc: "metals in the SCvH EOS: as_helium (MESA r7623, Y_eff = 1 - X) or the better option of kelvin-eos",
+            doc: "metals in the SCvH EOS: as_helium (MESA r7623, Y_eff = 1 - X) or additive_volume (a water-like third component of the additive-volume mixture)",
         },
         FieldDoc {
             key: "data_dir",

@@ -7,6 +7,11 @@
 
 pub mod config;
 pub mod io;
+pub mod physics;
 mod suggest;
 
 pub use kelvin_api::{constants, Composition, Eos, EosState, Opacity};
+pub use kelvin_eos as eos;
+pub use kelvin_grid as grid;
+pub use kelvin_kap as kap;
+pub use kelvin_planet as planet;
