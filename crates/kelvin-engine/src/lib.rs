@@ -1,1 +1,48 @@
-//! Placeholder crate root; modules are added by their issue.
+//! kelvin-engine: the Henyey envelope solver, initial models and the evolution loop.
+//!
+//! The envelope of a planet (H/He over an inert core) is solved on a Lagrangian mass mesh
+//! with four unknowns per zone (ln r, L, ln P, ln T), backward-Euler in time, by Newton
+//! iteration with the analytic block-tridiagonal Jacobian (`ENGINE.md`; Kippenhahn, Weigert &
+//! Weiss 2012, ch. 12; Paxton et al. 2011 §6). Physics comes in through traits:
+//! [`kelvin_api::Eos`], [`kelvin_api::Opacity`] and the engine-side [`OuterBoundary`],
+//! [`CoreModel`], [`HostStar`], [`MassLoss`] (implemented by thin adapters over
+//! `kelvin-planet`, or by the stand-ins in [`testing`]).
+//!
+//! Entry points: [`evolve`] (one planet) and [`sweep`] (a grid, counting stop reasons).
+#![deny(missing_docs)]
+// Index loops mirror the zone/face equations (k−1, k, k+1) and read clearer than zips;
+// negated comparisons are deliberate: they are also true for NaN.
+#![allow(
+    clippy::needless_range_loop,
+    clippy::too_many_arguments,
+    clippy::neg_cmp_op_on_partial_ord
+)]
+
+#[cfg(feature = "cr16")]
+pub mod adapters;
+pub mod blocktri;
+pub mod controls;
+pub mod error;
+pub mod evolve;
+pub mod initial;
+pub mod model;
+pub mod physics;
+pub mod planet;
+pub mod remesh;
+pub mod solver;
+pub mod sweep;
+pub mod testing;
+
+pub use controls::Controls;
+pub use error::{EngineError, InputError, PhysicsError};
+pub use evolve::{
+    evolve, HistoryRecorder, HistoryRow, NullObserver, Observer, Profile, RunSummary, StepOutcome,
+    StopReason, UnboundReason,
+};
+pub use model::Model;
+pub use physics::{
+    Boundary, BoundaryInput, CoreModel, EscapeInput, EscapeRate, EscapeRegime, HostStar, MassLoss,
+    OuterBoundary, Physics,
+};
+pub use planet::{cr16_s_max_kb, CoreKind, InitialState, PlanetSpec};
+pub use sweep::{sweep, SweepGrid, SweepReport};

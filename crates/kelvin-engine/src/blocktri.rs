@@ -1,0 +1,208 @@
+//! Block-tridiagonal linear solver with 4 × 4 blocks (the Henyey matrix).
+//!
+//! Solves A_k x_{k−1} + B_k x_k + C_k x_{k+1} = d_k, k = 0 … n−1, by block Gaussian elimination
+//! (the block Thomas algorithm; Kippenhahn, Weigert & Weiss 2012, §12.2), with partial
+//! pivoting inside each 4 × 4 diagonal block. Cost O(n · 4³).
+
+/// A 4 × 4 block, row-major.
+pub type Block = [[f64; 4]; 4];
+
+/// The zero block.
+pub const ZERO: Block = [[0.0; 4]; 4];
+
+/// A 4 × 4 LU factorisation with row permutation.
+#[derive(Clone, Copy)]
+struct Lu4 {
+    lu: Block,
+    perm: [usize; 4],
+}
+
+impl Lu4 {
+    /// Factorises `m`; `None` if a pivot vanishes (singular block).
+    fn new(m: &Block) -> Option<Self> {
+        let mut lu = *m;
+        let mut perm = [0, 1, 2, 3];
+        for col in 0..4 {
+            let mut piv = col;
+            let mut best = lu[col][col].abs();
+            for row in (col + 1)..4 {
+                if lu[row][col].abs() > best {
+                    best = lu[row][col].abs();
+                    piv = row;
+                }
+            }
+            if !(best > 0.0 && best.is_finite()) {
+                return None;
+            }
+            if piv != col {
+                lu.swap(piv, col);
+                perm.swap(piv, col);
+            }
+            let d = lu[col][col];
+            for row in (col + 1)..4 {
+                let f = lu[row][col] / d;
+                lu[row][col] = f;
+                for j in (col + 1)..4 {
+                    lu[row][j] -= f * lu[col][j];
+                }
+            }
+        }
+        Some(Self { lu, perm })
+    }
+
+    fn solve(&self, b: &[f64; 4]) -> [f64; 4] {
+        let mut y = [0.0; 4];
+        for i in 0..4 {
+            let mut s = b[self.perm[i]];
+            for j in 0..i {
+                s -= self.lu[i][j] * y[j];
+            }
+            y[i] = s;
+        }
+        for i in (0..4).rev() {
+            let mut s = y[i];
+            for j in (i + 1)..4 {
+                s -= self.lu[i][j] * y[j];
+            }
+            y[i] = s / self.lu[i][i];
+        }
+        y
+    }
+
+    fn solve_mat(&self, m: &Block) -> Block {
+        let mut out = ZERO;
+        for col in 0..4 {
+            let b = [m[0][col], m[1][col], m[2][col], m[3][col]];
+            let x = self.solve(&b);
+            for row in 0..4 {
+                out[row][col] = x[row];
+            }
+        }
+        out
+    }
+}
+
+fn mat_mul(a: &Block, b: &Block) -> Block {
+    let mut out = ZERO;
+    for i in 0..4 {
+        for k in 0..4 {
+            let aik = a[i][k];
+            if aik != 0.0 {
+                for j in 0..4 {
+                    out[i][j] += aik * b[k][j];
+                }
+            }
+        }
+    }
+    out
+}
+
+fn mat_vec(a: &Block, x: &[f64; 4]) -> [f64; 4] {
+    let mut out = [0.0; 4];
+    for i in 0..4 {
+        out[i] = a[i][0] * x[0] + a[i][1] * x[1] + a[i][2] * x[2] + a[i][3] * x[3];
+    }
+    out
+}
+
+/// Solves the block-tridiagonal system in place of `d`. `a[0]` and `c[n−1]` are ignored.
+/// Returns the zone index of a singular pivot block on failure.
+pub fn solve(a: &[Block], b: &[Block], c: &[Block], d: &mut [[f64; 4]]) -> Result<(), usize> {
+    let n = b.len();
+    if n == 0 {
+        return Ok(());
+    }
+    let mut g: Vec<Block> = vec![ZERO; n];
+    // Forward elimination: B'_k = B_k − A_k G_{k−1}, d'_k = d_k − A_k y_{k−1}.
+    for k in 0..n {
+        let mut bk = b[k];
+        let mut dk = d[k];
+        if k > 0 {
+            let ag = mat_mul(&a[k], &g[k - 1]);
+            for i in 0..4 {
+                for j in 0..4 {
+                    bk[i][j] -= ag[i][j];
+                }
+            }
+            let ay = mat_vec(&a[k], &d[k - 1]);
+            for i in 0..4 {
+                dk[i] -= ay[i];
+            }
+        }
+        let lu = Lu4::new(&bk).ok_or(k)?;
+        if k + 1 < n {
+            g[k] = lu.solve_mat(&c[k]);
+        }
+        d[k] = lu.solve(&dk);
+    }
+    // Back substitution: x_k = y_k − G_k x_{k+1}.
+    for k in (0..n.saturating_sub(1)).rev() {
+        let gx = mat_vec(&g[k], &d[k + 1]);
+        for i in 0..4 {
+            d[k][i] -= gx[i];
+        }
+    }
+    Ok(())
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn solves_a_random_diagonally_dominant_system() {
+        // Build a deterministic system, multiply a known x, and recover it.
+        let n = 7;
+        let mut seed = 12345u64;
+        let mut rnd = || {
+            seed = seed
+                .wrapping_mul(6364136223846793005)
+                .wrapping_add(1442695040888963407);
+            ((seed >> 11) as f64 / (1u64 << 53) as f64) - 0.5
+        };
+        let mut a = vec![ZERO; n];
+        let mut b = vec![ZERO; n];
+        let mut c = vec![ZERO; n];
+        for k in 0..n {
+            for i in 0..4 {
+                for j in 0..4 {
+                    a[k][i][j] = rnd();
+                    b[k][i][j] = rnd();
+                    c[k][i][j] = rnd();
+                }
+                b[k][i][i] += 4.0;
+            }
+        }
+        let x: Vec<[f64; 4]> = (0..n).map(|_| [rnd(), rnd(), rnd(), rnd()]).collect();
+        let mut d = vec![[0.0; 4]; n];
+        for k in 0..n {
+            let mut v = mat_vec(&b[k], &x[k]);
+            if k > 0 {
+                let w = mat_vec(&a[k], &x[k - 1]);
+                for i in 0..4 {
+                    v[i] += w[i];
+                }
+            }
+            if k + 1 < n {
+                let w = mat_vec(&c[k], &x[k + 1]);
+                for i in 0..4 {
+                    v[i] += w[i];
+                }
+            }
+            d[k] = v;
+        }
+        solve(&a, &b, &c, &mut d).unwrap();
+        for k in 0..n {
+            for i in 0..4 {
+                assert!((d[k][i] - x[k][i]).abs() < 1e-12, "{k} {i}");
+            }
+        }
+    }
+
+    #[test]
+    fn singular_block_is_reported() {
+        let b = vec![ZERO; 2];
+        let mut d = vec![[1.0; 4]; 2];
+        assert_eq!(solve(&[ZERO; 2], &b, &[ZERO; 2], &mut d), Err(0));
+    }
+}

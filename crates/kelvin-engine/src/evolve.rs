@@ -1,0 +1,966 @@
+//! The evolution loop: initial model, backward-Euler steps with retries, mass loss, stops.
+
+use crate::controls::Controls;
+use crate::error::{EngineError, InputError, PhysicsError};
+use crate::initial::{self, Setup, StaticFailure, StaticModel};
+use crate::model::Model;
+use crate::physics::{EscapeInput, EscapeRate, EscapeRegime, Physics};
+use crate::planet::{cr16_s_max_kb, InitialState, PlanetSpec, ResolvedPlanet};
+use crate::remesh;
+use crate::solver::{self, Context, Mode, NewtonFailure, NewtonSettings, System, S_UNIT};
+use kelvin_api::constants::{
+    G_CGS, K_BOLTZMANN_CGS, M_EARTH_CGS, M_U_CGS, R_EARTH_CGS, SIGMA_SB_CGS, YEAR_S,
+};
+use serde::{Deserialize, Serialize};
+use std::f64::consts::PI;
+use std::time::Instant;
+
+/// One row of the history: the state after an accepted step (model 0 = the initial model).
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+pub struct HistoryRow {
+    /// Model number (0 = initial model).
+    pub model_number: usize,
+    /// Age [yr].
+    pub star_age: f64,
+    /// Time step that led to this model [yr].
+    pub dt: f64,
+    /// Total mass [M⊕].
+    pub mass_mearth: f64,
+    /// Core mass [M⊕].
+    pub core_mass_mearth: f64,
+    /// Envelope mass [M⊕].
+    pub envelope_mass_mearth: f64,
+    /// Envelope mass fraction M_env / M_p.
+    pub f_env: f64,
+    /// Radius at τ = 2/3 [R⊕] (the reported planet radius, CR16 §2.2).
+    pub radius_rearth: f64,
+    /// Radius of the outer face of the mesh (atmosphere base at fixed τ) [R⊕].
+    pub boundary_radius_rearth: f64,
+    /// Radius at τ_v = 1 [R⊕] (mass-loss radius, CR16 §2.3).
+    pub visible_radius_rearth: f64,
+    /// Core radius [R⊕].
+    pub core_radius_rearth: f64,
+    /// Effective temperature (T_int⁴ + T_eq⁴)^¼ [K].
+    pub t_eff_k: f64,
+    /// Intrinsic temperature (L / 4πσR²)^¼ at R(τ = 2/3) [K].
+    pub t_int_k: f64,
+    /// Equilibrium temperature [K].
+    pub t_eq_k: f64,
+    /// Intrinsic luminosity at the top of the envelope [erg s⁻¹].
+    pub l_int_erg_s: f64,
+    /// Core luminosity L_core (CR16 eq. 4) [erg s⁻¹].
+    pub l_core_erg_s: f64,
+    /// Radiogenic luminosity [erg s⁻¹].
+    pub l_radio_erg_s: f64,
+    /// Temperature of the base zone [K].
+    pub t_base_k: f64,
+    /// Pressure of the base zone [dyn cm⁻²].
+    pub p_base_dyn_cm2: f64,
+    /// Specific entropy of the base zone [k_B/baryon].
+    pub s_base_kb: f64,
+    /// Mass-loss rate applied in the step [g s⁻¹].
+    pub mdot_g_s: f64,
+    /// Escape regime of that rate.
+    pub escape_regime: EscapeRegime,
+    /// XUV flux at the planet [erg cm⁻² s⁻¹].
+    pub f_xuv_erg_cm2_s: f64,
+    /// Bolometric flux at the planet [erg cm⁻² s⁻¹].
+    pub f_bol_erg_cm2_s: f64,
+    /// Hill radius [R⊕].
+    pub r_hill_rearth: f64,
+    /// Number of zones.
+    pub num_zones: usize,
+    /// Newton iterations of the step.
+    pub num_newton_iters: usize,
+    /// Retries (and redos) of the step.
+    pub num_retries: usize,
+    /// Mass lost since the start, ∫Ṁ dt [g].
+    pub mass_lost_g: f64,
+    /// Total energy E = Σ dm (u − G m / r) + c_v M_core T_base [erg].
+    pub e_total_erg: f64,
+    /// Cumulative energy error (E − E₀ + ∫(L_int − L_radio) dt) / ∫|L_int| dt (no mass loss).
+    pub rel_e_err: f64,
+}
+
+/// A profile: per-zone columns, zone 1 (index 0) = surface.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize, Default)]
+pub struct Profile {
+    /// Model number.
+    pub model_number: usize,
+    /// Age [yr].
+    pub star_age: f64,
+    /// Zone number (1 = surface).
+    pub zone: Vec<usize>,
+    /// Mass inside the top face of the zone [g].
+    pub mass_g: Vec<f64>,
+    /// Zone mass [g].
+    pub dm_g: Vec<f64>,
+    /// Radius of the top face [cm].
+    pub radius_cm: Vec<f64>,
+    /// ln P at the zone centre [dyn cm⁻²].
+    pub ln_p: Vec<f64>,
+    /// ln T at the zone centre [K].
+    pub ln_t: Vec<f64>,
+    /// Density [g cm⁻³].
+    pub rho: Vec<f64>,
+    /// Luminosity through the top face [erg s⁻¹].
+    pub l_erg_s: Vec<f64>,
+    /// Specific entropy [k_B/baryon].
+    pub s_kb: Vec<f64>,
+    /// ∇ used at the top face.
+    pub grad: Vec<f64>,
+    /// ∇_ad at the top face.
+    pub grad_ad: Vec<f64>,
+    /// ∇_rad at the top face.
+    pub grad_rad: Vec<f64>,
+    /// Rosseland opacity at the zone centre [cm² g⁻¹].
+    pub kappa: Vec<f64>,
+    /// Convective top face (Schwarzschild).
+    pub convective: Vec<bool>,
+}
+
+/// Receives every accepted step and the profiles.
+pub trait Observer {
+    /// Called after every accepted step (and once for the initial model).
+    fn on_step(&mut self, row: &HistoryRow);
+    /// Whether a profile is wanted for this row (in addition to `profile_interval`).
+    fn wants_profile(&self, _row: &HistoryRow) -> bool {
+        false
+    }
+    /// Called with a profile when one is due.
+    fn on_profile(&mut self, _row: &HistoryRow, _profile: &Profile) {}
+}
+
+/// An observer that ignores everything.
+#[derive(Debug, Default, Clone, Copy)]
+pub struct NullObserver;
+
+impl Observer for NullObserver {
+    fn on_step(&mut self, _row: &HistoryRow) {}
+}
+
+/// An observer that keeps every row in memory.
+#[derive(Debug, Default, Clone)]
+pub struct HistoryRecorder {
+    /// Rows so far.
+    pub rows: Vec<HistoryRow>,
+    /// Profiles so far.
+    pub profiles: Vec<Profile>,
+}
+
+impl Observer for HistoryRecorder {
+    fn on_step(&mut self, row: &HistoryRow) {
+        self.rows.push(row.clone());
+    }
+    fn on_profile(&mut self, _row: &HistoryRow, profile: &Profile) {
+        self.profiles.push(profile.clone());
+    }
+}
+
+/// Why the envelope is called unbound.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[serde(rename_all = "snake_case")]
+#[non_exhaustive]
+pub enum UnboundReason {
+    /// No bound static envelope at the requested initial state.
+    NoStaticModel,
+    /// The τ = 2/3 radius exceeded the Hill-radius limit.
+    BeyondHillRadius,
+    /// The escape model reported Roche-lobe overflow (R_EUV ≥ R_Hill).
+    RocheLobeOverflow,
+}
+
+/// Why a run ended.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[serde(rename_all = "snake_case", tag = "kind")]
+#[non_exhaustive]
+pub enum StopReason {
+    /// The requested age was reached.
+    MaxAge,
+    /// f_env fell below `strip_f_env`: the planet is a bare core from this age on.
+    EnvelopeStripped {
+        /// Age at which the threshold was reached [yr].
+        age_yr: f64,
+    },
+    /// The envelope is not bound.
+    EnvelopeUnbound {
+        /// Age [yr].
+        age_yr: f64,
+        /// Why.
+        reason: UnboundReason,
+    },
+    /// The retry budget was exhausted.
+    NumericalFailure {
+        /// Age of the last accepted model [yr].
+        age_yr: f64,
+        /// Time step of the last attempt [yr].
+        dt_yr: f64,
+        /// What failed in the last attempt.
+        reason: String,
+    },
+    /// The step limit `max_steps` was reached.
+    MaxSteps,
+}
+
+impl StopReason {
+    /// A short label (`max_age`, `envelope_stripped`, …) for tables.
+    pub fn label(&self) -> &'static str {
+        match self {
+            Self::MaxAge => "max_age",
+            Self::EnvelopeStripped { .. } => "envelope_stripped",
+            Self::EnvelopeUnbound { .. } => "envelope_unbound",
+            Self::NumericalFailure { .. } => "numerical_failure",
+            Self::MaxSteps => "max_steps",
+        }
+    }
+}
+
+/// What a run did.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+pub struct RunSummary {
+    /// Why it stopped.
+    pub stop: StopReason,
+    /// Accepted steps.
+    pub steps: usize,
+    /// Retries and redos.
+    pub retries: usize,
+    /// Newton iterations over all attempts.
+    pub newton_iterations: usize,
+    /// Mass lost ∫Ṁ dt [g].
+    pub mass_lost_g: f64,
+    /// Entropy of the initial model [k_B/baryon].
+    pub initial_entropy_kb: f64,
+    /// The last row (the initial model's row when no step was taken); `None` if no model
+    /// exists (no bound initial model).
+    pub final_row: Option<HistoryRow>,
+    /// Wall time [s].
+    pub wall_time_s: f64,
+    /// The last accepted model (for restarts and failure diagnosis).
+    #[serde(skip)]
+    pub final_model: Option<Model>,
+}
+
+/// The outcome of one attempted step (MESA's protocol).
+#[derive(Debug)]
+pub enum StepOutcome {
+    /// Accepted; go on.
+    KeepGoing,
+    /// Newton failed or a physics call failed: retry with a smaller dt.
+    Retry(String),
+    /// Converged but the changes were too large: redo with a smaller dt.
+    Redo(f64),
+    /// Stop.
+    Terminate(StopReason),
+}
+
+/// Orbit and irradiation resolved with the host.
+#[derive(Debug, Clone, Copy)]
+struct Orbit {
+    a_cm: f64,
+    r_hill_cm: f64,
+}
+
+fn resolve_orbit(p: &ResolvedPlanet, phys: &Physics, m_p: f64) -> Result<Orbit, EngineError> {
+    let a_cm = match (p.a_cm, p.flux_erg_cm2_s) {
+        (Some(a), _) => a,
+        (None, Some(f)) => phys.host.equivalent_orbit_cm(0.0, f)?,
+        (None, None) => {
+            return Err(InputError::OutOfRange {
+                field: "a_au",
+                value: f64::NAN,
+                reason: "give a_au or flux_fearth",
+            }
+            .into())
+        }
+    };
+    let m_star = phys.host.mass_g();
+    if !(m_star.is_finite() && m_star > 0.0 && a_cm.is_finite() && a_cm > 0.0) {
+        return Err(PhysicsError::BadValue {
+            component: phys.host.id(),
+            what: "stellar mass or orbit",
+            value: m_star,
+        }
+        .into());
+    }
+    Ok(Orbit {
+        a_cm,
+        r_hill_cm: a_cm * (m_p / (3.0 * m_star)).cbrt(),
+    })
+}
+
+fn f_bol(phys: &Physics, orbit: &Orbit, age_s: f64) -> Result<f64, PhysicsError> {
+    phys.host.f_bol_erg_cm2_s(age_s, orbit.a_cm)
+}
+
+fn f_xuv(phys: &Physics, orbit: &Orbit, age_s: f64) -> Result<f64, PhysicsError> {
+    phys.host.f_xuv_erg_cm2_s(age_s, orbit.a_cm)
+}
+
+/// Total energy of the envelope plus the core's thermal energy [erg] (see [`HistoryRow`]).
+pub fn total_energy(model: &Model, sys: &System, cv_mcore: f64) -> f64 {
+    let n = model.n();
+    let m_face = model.m_face();
+    let mut e = 0.0;
+    for k in 0..n {
+        let r_top3 = (3.0 * model.ln_r[k]).exp();
+        let r_bot3 = if k + 1 < n {
+            (3.0 * model.ln_r[k + 1]).exp()
+        } else {
+            model.r_core_cm.powi(3)
+        };
+        let r_c = (0.5 * (r_top3 + r_bot3)).cbrt();
+        let m_c = m_face[k] - 0.5 * model.dm[k];
+        e += model.dm[k] * (sys.zones[k].u - G_CGS * m_c / r_c);
+    }
+    e + cv_mcore * model.ln_t[n - 1].exp()
+}
+
+fn make_profile(model: &Model, sys: &System, number: usize, age_yr: f64) -> Profile {
+    let n = model.n();
+    let m_face = model.m_face();
+    let mut p = Profile {
+        model_number: number,
+        star_age: age_yr,
+        ..Profile::default()
+    };
+    for k in 0..n {
+        let z = &sys.zones[k];
+        let f = &sys.faces[k];
+        p.zone.push(k + 1);
+        p.mass_g.push(m_face[k]);
+        p.dm_g.push(model.dm[k]);
+        p.radius_cm.push(model.ln_r[k].exp());
+        p.ln_p.push(model.ln_p[k]);
+        p.ln_t.push(model.ln_t[k]);
+        p.rho.push(z.ln_rho.exp());
+        p.l_erg_s.push(model.l[k]);
+        p.s_kb.push(z.s / S_UNIT);
+        p.grad.push(f.grad);
+        p.grad_ad.push(f.grad_ad);
+        p.grad_rad.push(f.grad_rad);
+        p.kappa.push(z.ln_kap.exp());
+        p.convective.push(f.convective);
+    }
+    p
+}
+
+/// Per-run fixed quantities.
+struct Run<'a> {
+    phys: &'a Physics,
+    spec: &'a PlanetSpec,
+    controls: &'a Controls,
+    orbit: Orbit,
+    cv_mcore: f64,
+    max_age_s: f64,
+}
+
+struct StepStats {
+    mdot: EscapeRate,
+    f_xuv: f64,
+    f_bol: f64,
+    l_radio: f64,
+    iterations: usize,
+    retries: usize,
+}
+
+fn make_row(
+    run: &Run<'_>,
+    model: &Model,
+    sys: &System,
+    number: usize,
+    dt_s: f64,
+    st: &StepStats,
+    mass_lost: f64,
+    e_total: f64,
+    rel_e_err: f64,
+) -> HistoryRow {
+    let n = model.n();
+    let m_env = model.m_env_g();
+    let m_p = model.m_total_g();
+    let r_photo = sys.boundary.r_photo_cm;
+    let l_int = model.l[0];
+    let t_int = (l_int.max(0.0) / (4.0 * PI * SIGMA_SB_CGS * r_photo * r_photo)).powf(0.25);
+    let t_eq = sys.boundary.t_eq_k;
+    HistoryRow {
+        model_number: number,
+        star_age: model.age_s / YEAR_S,
+        dt: dt_s / YEAR_S,
+        mass_mearth: m_p / M_EARTH_CGS,
+        core_mass_mearth: model.m_core_g / M_EARTH_CGS,
+        envelope_mass_mearth: m_env / M_EARTH_CGS,
+        f_env: m_env / m_p,
+        radius_rearth: r_photo / R_EARTH_CGS,
+        boundary_radius_rearth: model.r_surface_cm() / R_EARTH_CGS,
+        visible_radius_rearth: sys.boundary.r_visible_cm / R_EARTH_CGS,
+        core_radius_rearth: model.r_core_cm / R_EARTH_CGS,
+        t_eff_k: (t_int.powi(4) + t_eq.powi(4)).powf(0.25),
+        t_int_k: t_int,
+        t_eq_k: t_eq,
+        l_int_erg_s: l_int,
+        l_core_erg_s: sys.l_core,
+        l_radio_erg_s: st.l_radio,
+        t_base_k: model.ln_t[n - 1].exp(),
+        p_base_dyn_cm2: model.ln_p[n - 1].exp(),
+        s_base_kb: sys.zones[n - 1].s / S_UNIT,
+        mdot_g_s: st.mdot.mdot_g_s,
+        escape_regime: st.mdot.regime,
+        f_xuv_erg_cm2_s: st.f_xuv,
+        f_bol_erg_cm2_s: st.f_bol,
+        r_hill_rearth: run.orbit.r_hill_cm / R_EARTH_CGS,
+        num_zones: n,
+        num_newton_iters: st.iterations,
+        num_retries: st.retries,
+        mass_lost_g: mass_lost,
+        e_total_erg: e_total,
+        rel_e_err,
+    }
+}
+
+/// Builds the initial model requested by the planet description. `Ok(None)` means no bound
+/// static envelope exists (a stop reason, not an error).
+fn build_initial(
+    set: &Setup<'_>,
+    initial: InitialState,
+    m_p_mearth: f64,
+) -> Result<Option<(f64, StaticModel)>, EngineError> {
+    let at = |s: f64| -> Result<Option<StaticModel>, EngineError> {
+        match initial::static_model_at_entropy(set, s) {
+            Ok(m) => Ok(Some(m)),
+            Err(StaticFailure::Unbound { .. }) => Ok(None),
+            Err(StaticFailure::NotConverged { s_kb, reason }) => Err(EngineError::InitialModel {
+                reason: format!("static model at s = {s_kb} k_B/baryon did not converge: {reason}"),
+            }),
+            Err(StaticFailure::Physics(e)) => Err(e.into()),
+        }
+    };
+    match initial {
+        InitialState::EntropyKb(s) => Ok(at(s)?.map(|m| (s, m))),
+        InitialState::Default => {
+            let s_law = cr16_s_max_kb(m_p_mearth);
+            let law = if m_p_mearth >= 17.0 {
+                at(s_law).ok().flatten()
+            } else {
+                None
+            };
+            if let Some(m) = law {
+                Ok(Some((s_law, m)))
+            } else {
+                // Below 17 M⊕, or when the law's entropy has no bound static model with
+                // this EOS: the hottest bound envelope, capped by the law.
+                let s_lo = set.controls.initial_s_min_kb.min(s_law - 0.5);
+                match initial::hottest_bound(set, s_lo, s_law, set.controls.initial_s_tolerance_kb)
+                {
+                    Ok(x) => Ok(Some(x)),
+                    Err(EngineError::InitialModel { .. }) => Ok(None),
+                    Err(e) => Err(e),
+                }
+            }
+        }
+        InitialState::LuminosityErgS(target) => {
+            secant_on_entropy(set, m_p_mearth, |sm| sm.model.l[0].ln() - target.ln())
+        }
+        InitialState::RadiusRearth(target) => secant_on_entropy(set, m_p_mearth, |sm| {
+            (sm.system.boundary.r_photo_cm / R_EARTH_CGS).ln() - target.ln()
+        }),
+    }
+}
+
+/// Finds the entropy whose static model zeroes `f` (monotone increasing in s), by secant
+/// iteration from two starting entropies, with bisection safeguards.
+fn secant_on_entropy(
+    set: &Setup<'_>,
+    m_p_mearth: f64,
+    f: impl Fn(&StaticModel) -> f64,
+) -> Result<Option<(f64, StaticModel)>, EngineError> {
+    let eval = |s: f64| -> Option<(f64, StaticModel)> {
+        initial::static_model_at_entropy(set, s)
+            .ok()
+            .map(|m| (f(&m), m))
+    };
+    let s_law = cr16_s_max_kb(m_p_mearth);
+    let mut lo = set.controls.initial_s_min_kb.min(s_law - 2.0);
+    let mut hi = s_law + 1.0;
+    let Some((f_lo, _)) = eval(lo) else {
+        return Ok(None);
+    };
+    if f_lo > 0.0 {
+        return Err(EngineError::InitialModel {
+            reason: format!("target below the coldest model tried (s = {lo} k_B/baryon)"),
+        });
+    }
+    // Find a bound upper end with f > 0 (shrink towards lo while unbound).
+    let mut f_hi = f64::NAN;
+    for _ in 0..30 {
+        match eval(hi) {
+            Some((fh, _)) => {
+                f_hi = fh;
+                break;
+            }
+            None => hi = 0.5 * (lo + hi),
+        }
+    }
+    if !(f_hi > 0.0) {
+        return Ok(None);
+    }
+    let mut best: Option<(f64, StaticModel)> = None;
+    for _ in 0..60 {
+        let mid = 0.5 * (lo + hi);
+        match eval(mid) {
+            Some((fm, m)) => {
+                if fm.abs() < 1e-6 || hi - lo < 1e-7 {
+                    return Ok(Some((mid, m)));
+                }
+                if fm < 0.0 {
+                    lo = mid;
+                } else {
+                    hi = mid;
+                }
+                best = Some((mid, m));
+            }
+            None => hi = mid,
+        }
+    }
+    Ok(best)
+}
+
+/// Evolves a planet from its initial model until a stop condition, reporting every step.
+///
+/// Errors are invalid input (before anything runs), a physics failure while setting up, or a
+/// static model that exists but cannot be converged. Every other end — including numerical
+/// failure after the retry budget — is a [`StopReason`] in the summary.
+pub fn evolve(
+    spec: &PlanetSpec,
+    phys: &Physics,
+    controls: &Controls,
+    observer: &mut dyn Observer,
+) -> Result<RunSummary, EngineError> {
+    let t0 = Instant::now();
+    controls.validate()?;
+    let planet = spec.resolve()?;
+    let m_p = planet.m_core_g + planet.m_env_g;
+    let r_core = phys.core.radius_cm(planet.m_core_g)?;
+    if !(r_core.is_finite() && r_core > 0.0) {
+        return Err(PhysicsError::BadValue {
+            component: phys.core.id(),
+            what: "core radius",
+            value: r_core,
+        }
+        .into());
+    }
+    let cv = phys.core.heat_capacity_erg_g_k();
+    if !(cv.is_finite() && cv >= 0.0) {
+        return Err(PhysicsError::BadValue {
+            component: phys.core.id(),
+            what: "core heat capacity",
+            value: cv,
+        }
+        .into());
+    }
+    let orbit = resolve_orbit(&planet, phys, m_p)?;
+    let run = Run {
+        phys,
+        spec,
+        controls,
+        orbit,
+        cv_mcore: cv * planet.m_core_g,
+        max_age_s: planet.max_age_s,
+    };
+    let comp = spec.composition;
+    let f_bol0 = f_bol(phys, &orbit, 0.0)?;
+    // Radius cap of a bound initial model: a fraction of min(Hill, Bondi at T_eq).
+    let t_eq = (f_bol0 * (1.0 - spec.bond_albedo) / (4.0 * SIGMA_SB_CGS)).powf(0.25);
+    let r_bondi = G_CGS * m_p * 2.35 * M_U_CGS / (2.0 * K_BOLTZMANN_CGS * t_eq.max(1.0));
+    let r_max_cm = (controls.initial_max_hill_fraction * orbit.r_hill_cm)
+        .min(controls.initial_max_bondi_fraction * r_bondi)
+        .min(controls.initial_max_core_radii * r_core);
+    let set = Setup {
+        r_max_cm,
+        phys,
+        comp: &comp,
+        m_core_g: planet.m_core_g,
+        r_core_cm: r_core,
+        m_env_g: planet.m_env_g,
+        f_bol: f_bol0,
+        albedo: spec.bond_albedo,
+        r_hill_cm: orbit.r_hill_cm,
+        controls,
+    };
+    let Some((s0_kb, sm)) = build_initial(&set, spec.initial, m_p / M_EARTH_CGS)? else {
+        return Ok(RunSummary {
+            stop: StopReason::EnvelopeUnbound {
+                age_yr: 0.0,
+                reason: UnboundReason::NoStaticModel,
+            },
+            steps: 0,
+            retries: 0,
+            newton_iterations: 0,
+            mass_lost_g: 0.0,
+            initial_entropy_kb: f64::NAN,
+            final_row: None,
+            wall_time_s: t0.elapsed().as_secs_f64(),
+            final_model: None,
+        });
+    };
+    evolve_from(&run, sm, s0_kb, observer, t0)
+}
+
+#[allow(clippy::too_many_lines)]
+fn evolve_from(
+    run: &Run<'_>,
+    sm: StaticModel,
+    s0_kb: f64,
+    observer: &mut dyn Observer,
+    t0: Instant,
+) -> Result<RunSummary, EngineError> {
+    let phys = run.phys;
+    let c = run.controls;
+    let comp = run.spec.composition;
+    let mut model = sm.model;
+    let mut sys = sm.system;
+    let mut s_prev: Vec<f64> = sys.zones.iter().map(|z| z.s).collect();
+    let mut total_iters = sm.iterations;
+    let mut total_retries = 0usize;
+    let mut steps = 0usize;
+    let mut mass_lost = 0.0_f64;
+    let mut dt = c.dt_initial_yr * YEAR_S;
+    let l_radio0 = phys.core.l_radio_erg_s(model.m_core_g, 0.0)?;
+    let e0 = total_energy(&model, &sys, run.cv_mcore);
+    let mut e_out = 0.0_f64; // ∫(L_int − L_radio) dt
+    let mut e_scale = 0.0_f64; // ∫|L_int| dt
+    let mut stats = StepStats {
+        mdot: EscapeRate {
+            mdot_g_s: 0.0,
+            regime: EscapeRegime::None,
+        },
+        f_xuv: f_xuv(phys, &run.orbit, 0.0)?,
+        f_bol: f_bol(phys, &run.orbit, 0.0)?,
+        l_radio: l_radio0,
+        iterations: sm.iterations,
+        retries: 0,
+    };
+    sys.l_core = l_radio0;
+    let settings = NewtonSettings {
+        max_iterations: c.newton_max_iterations,
+        tol_correction: c.newton_tol_correction,
+        tol_residual: c.newton_tol_residual,
+        max_dln: c.newton_max_dln,
+    };
+    let row0 = make_row(run, &model, &sys, 0, 0.0, &stats, 0.0, e0, 0.0);
+    emit(observer, c, &row0, &model, &sys);
+    let mut last_row = row0;
+    let mass_loss_on = run.spec.mass_loss && phys.escape.is_some();
+
+    let stop = loop {
+        if model.age_s >= run.max_age_s * (1.0 - 1e-12) {
+            break StopReason::MaxAge;
+        }
+        if steps >= c.max_steps {
+            break StopReason::MaxSteps;
+        }
+        // dt limits.
+        let dt_cap = (c.dt_max_age_fraction * model.age_s).max(c.dt_initial_yr * YEAR_S);
+        dt = dt.min(c.dt_max_yr * YEAR_S).min(dt_cap);
+        // Mass-loss rate from the current state (explicit in the step).
+        let mut rate = EscapeRate {
+            mdot_g_s: 0.0,
+            regime: EscapeRegime::None,
+        };
+        let fx = f_xuv(phys, &run.orbit, model.age_s)?;
+        if mass_loss_on && model.age_s >= c.mass_loss_start_yr * YEAR_S * (1.0 - 1e-12) {
+            if let Some(esc) = &phys.escape {
+                let b = &sys.boundary;
+                let input = EscapeInput {
+                    age_s: model.age_s,
+                    m_p_g: model.m_total_g(),
+                    r_visible_cm: b.r_visible_cm,
+                    p_visible: b.p_visible,
+                    t_visible_k: b.t_visible_k,
+                    r_photo_cm: b.r_photo_cm,
+                    f_xuv_erg_cm2_s: fx,
+                    a_cm: run.orbit.a_cm,
+                    m_star_g: phys.host.mass_g(),
+                };
+                rate = match esc.rate(&input) {
+                    Ok(r) => r,
+                    Err(PhysicsError::RocheLobeOverflow { .. }) => {
+                        break StopReason::EnvelopeUnbound {
+                            age_yr: model.age_s / YEAR_S,
+                            reason: UnboundReason::RocheLobeOverflow,
+                        };
+                    }
+                    Err(e) => return Err(e.into()),
+                };
+                if !(rate.mdot_g_s.is_finite() && rate.mdot_g_s >= 0.0) {
+                    return Err(PhysicsError::BadValue {
+                        component: esc.id(),
+                        what: "mass-loss rate",
+                        value: rate.mdot_g_s,
+                    }
+                    .into());
+                }
+            }
+        }
+        let m_env = model.m_env_g();
+        if rate.mdot_g_s > 0.0 {
+            dt = dt.min(c.dt_target_dm_env * m_env / rate.mdot_g_s);
+            // Stripping within this step?
+            let m_p = model.m_total_g();
+            let dm_needed = (m_env - c.strip_f_env * m_p) / (1.0 - c.strip_f_env);
+            if rate.mdot_g_s * dt >= dm_needed {
+                let t_strip = dm_needed / rate.mdot_g_s;
+                mass_lost += dm_needed;
+                break StopReason::EnvelopeStripped {
+                    age_yr: (model.age_s + t_strip) / YEAR_S,
+                };
+            }
+        }
+        // Not beyond the requested age.
+        let remaining = run.max_age_s - model.age_s;
+        if dt > remaining {
+            dt = remaining;
+        }
+        // Attempt the step, retrying with smaller dt.
+        let mut retries_here = 0usize;
+        let mut iters_here = 0usize;
+        let outcome = loop {
+            let res = attempt_step(run, &model, &s_prev, &sys, dt, rate, &comp, &settings);
+            match res {
+                Ok((trial, trial_sys, it, dm_removed, ratio)) => {
+                    iters_here += it;
+                    if ratio > c.dt_redo_ratio && dt > 1e-6 * YEAR_S {
+                        retries_here += 1;
+                        total_retries += 1;
+                        dt *= (0.8 / ratio).max(0.1);
+                        if retries_here > c.max_retries_per_step
+                            || total_retries > c.max_retries_total
+                        {
+                            break Err(format!("redo budget exhausted (change ratio {ratio:.3})"));
+                        }
+                        continue;
+                    }
+                    break Ok((trial, trial_sys, dm_removed, ratio));
+                }
+                Err(msg) => {
+                    iters_here += c.newton_max_iterations;
+                    retries_here += 1;
+                    total_retries += 1;
+                    if retries_here > c.max_retries_per_step || total_retries > c.max_retries_total
+                    {
+                        break Err(msg);
+                    }
+                    dt *= c.dt_retry_factor;
+                }
+            }
+        };
+        total_iters += iters_here;
+        let (trial, trial_sys, dm_removed, ratio) = match outcome {
+            Ok(x) => x,
+            Err(reason) => {
+                break StopReason::NumericalFailure {
+                    age_yr: model.age_s / YEAR_S,
+                    dt_yr: dt / YEAR_S,
+                    reason,
+                };
+            }
+        };
+        // Accept.
+        model = trial;
+        sys = trial_sys;
+        s_prev = sys.zones.iter().map(|z| z.s).collect();
+        mass_lost += dm_removed;
+        steps += 1;
+        // Backward Euler: the step's energy loss uses end-of-step luminosities.
+        e_out += (model.l[0] - stats_l_radio(run, &model)?) * dt;
+        e_scale += model.l[0].abs() * dt;
+        stats = StepStats {
+            mdot: rate,
+            f_xuv: fx,
+            f_bol: f_bol(phys, &run.orbit, model.age_s)?,
+            l_radio: stats_l_radio(run, &model)?,
+            iterations: iters_here,
+            retries: retries_here,
+        };
+        let e_now = total_energy(&model, &sys, run.cv_mcore);
+        let rel = if e_scale > 0.0 {
+            (e_now - e0 + e_out) / e_scale
+        } else {
+            0.0
+        };
+        let row = make_row(run, &model, &sys, steps, dt, &stats, mass_lost, e_now, rel);
+        emit(observer, c, &row, &model, &sys);
+        last_row = row;
+        // Next dt.
+        let grow = if ratio > 0.0 {
+            (1.0 / ratio).sqrt().clamp(0.3, c.dt_max_growth)
+        } else {
+            c.dt_max_growth
+        };
+        dt *= grow;
+        // Stops after the step.
+        let f_env = model.m_env_g() / model.m_total_g();
+        if f_env < c.strip_f_env {
+            break StopReason::EnvelopeStripped {
+                age_yr: model.age_s / YEAR_S,
+            };
+        }
+        if sys.boundary.r_photo_cm > c.unbound_hill_fraction * run.orbit.r_hill_cm {
+            break StopReason::EnvelopeUnbound {
+                age_yr: model.age_s / YEAR_S,
+                reason: UnboundReason::BeyondHillRadius,
+            };
+        }
+    };
+    let mut final_row = last_row;
+    final_row.mass_lost_g = mass_lost;
+    Ok(RunSummary {
+        stop,
+        steps,
+        retries: total_retries,
+        newton_iterations: total_iters,
+        mass_lost_g: mass_lost,
+        initial_entropy_kb: s0_kb,
+        final_row: Some(final_row),
+        wall_time_s: t0.elapsed().as_secs_f64(),
+        final_model: Some(model),
+    })
+}
+
+fn stats_l_radio(run: &Run<'_>, model: &Model) -> Result<f64, PhysicsError> {
+    run.phys.core.l_radio_erg_s(model.m_core_g, model.age_s)
+}
+
+fn emit(observer: &mut dyn Observer, c: &Controls, row: &HistoryRow, model: &Model, sys: &System) {
+    observer.on_step(row);
+    let due = (c.profile_interval > 0 && row.model_number.is_multiple_of(c.profile_interval))
+        || observer.wants_profile(row);
+    if due {
+        let p = make_profile(model, sys, row.model_number, row.star_age);
+        observer.on_profile(row, &p);
+    }
+}
+
+/// The largest relative change between two models, in units of the targets (1 = on target).
+fn change_ratio(c: &Controls, old: &Model, new: &Model, dm_removed: f64) -> f64 {
+    // ln T compared at equal Lagrangian mass m (measured from the centre), by linear
+    // interpolation in the old model; the outermost 2 % of the envelope mass, where mass
+    // removal and remeshing act, is left out.
+    let centres = |m: &Model| -> Vec<f64> {
+        let f = m.m_face();
+        (0..m.n()).map(|k| f[k] - 0.5 * m.dm[k]).collect()
+    };
+    let mo = centres(old);
+    let mn = centres(new);
+    let m_cut = new.m_total_g() - 2e-2 * new.m_env_g();
+    let mut dlnt = 0.0_f64;
+    // Both arrays decrease with k; walk from the base up.
+    let no = old.n();
+    let mut j = no - 1; // old zone index with mo[j] <= m
+    for k in (0..new.n()).rev() {
+        let m = mn[k];
+        if m > m_cut {
+            break;
+        }
+        while j > 0 && mo[j - 1] <= m {
+            j -= 1;
+        }
+        let t_old = if m <= mo[no - 1] {
+            old.ln_t[no - 1]
+        } else if j == 0 {
+            old.ln_t[0]
+        } else {
+            // mo[j] <= m < mo[j-1]
+            let w = (m - mo[j]) / (mo[j - 1] - mo[j]);
+            old.ln_t[j] + w * (old.ln_t[j - 1] - old.ln_t[j])
+        };
+        dlnt = dlnt.max((new.ln_t[k] - t_old).abs());
+    }
+    let dlnr = (old.ln_r[0] - new.ln_r[0]).abs();
+    let dl = (old.l[0] - new.l[0]).abs() / old.l[0].abs().max(1e-30);
+    let dmenv = dm_removed / old.m_env_g();
+    (dlnt / c.dt_target_dln_t)
+        .max(dlnr / c.dt_target_dln_r)
+        .max(dl / c.dt_target_dl)
+        .max(dmenv / c.dt_target_dm_env)
+}
+
+type Attempt = (Model, System, usize, f64, f64);
+
+#[allow(clippy::too_many_arguments)]
+fn attempt_step(
+    run: &Run<'_>,
+    model: &Model,
+    s_prev: &[f64],
+    sys: &System,
+    dt: f64,
+    rate: EscapeRate,
+    comp: &kelvin_api::Composition,
+    settings: &NewtonSettings,
+) -> Result<Attempt, String> {
+    let c = run.controls;
+    let phys = run.phys;
+    let mut trial = model.clone();
+    let mut sp = s_prev.to_vec();
+    let mut removed = 0.0;
+    if rate.mdot_g_s > 0.0 {
+        removed = remesh::remove_mass(&mut trial, &mut sp, rate.mdot_g_s * dt);
+        remesh::rebalance_pressure(&mut trial, sys.boundary.ln_p.exp());
+    }
+    remesh::remesh(
+        &mut trial,
+        &mut sp,
+        phys,
+        comp,
+        sys.boundary.ln_p,
+        sys.boundary.ln_t,
+        c,
+    );
+    let n = trial.n();
+    trial.age_s = model.age_s + dt;
+    let l_radio = phys
+        .core
+        .l_radio_erg_s(trial.m_core_g, trial.age_s)
+        .map_err(|e| e.to_string())?;
+    let fb = f_bol(phys, &run.orbit, trial.age_s).map_err(|e| e.to_string())?;
+    let t_base_prev = model.ln_t[model.n() - 1].exp();
+    let l_scale = model.l[0]
+        .abs()
+        .max(sys.l_core.abs())
+        .max(l_radio.abs())
+        .max(1e15);
+    let ctx = Context {
+        phys,
+        comp,
+        age_s: trial.age_s,
+        f_bol: fb,
+        albedo: run.spec.bond_albedo,
+        l_scale,
+        mode: Mode::Evolve {
+            dt_s: dt,
+            s_prev: &sp,
+            t_base_prev,
+            cv_mcore: run.cv_mcore,
+            l_radio,
+        },
+        boundary_guess: Some((sys.boundary.ln_p, sys.boundary.ln_t)),
+    };
+    debug_assert_eq!(sp.len(), n);
+    match solver::newton(&ctx, &mut trial, settings) {
+        Ok(mut res) => {
+            solver::fill_photospheres(&ctx, &trial, &mut res.system)
+                .map_err(|e| format!("photospheres: {e}"))?;
+            let ratio = change_ratio(c, model, &trial, removed);
+            Ok((trial, res.system, res.iterations, removed, ratio))
+        }
+        Err(NewtonFailure::Physics(e)) => Err(format!("physics: {e}")),
+        Err(NewtonFailure::Singular(k)) => {
+            Err(format!("singular Jacobian block at zone {}", k + 1))
+        }
+        Err(NewtonFailure::NotConverged {
+            residual,
+            correction,
+        }) => Err(format!(
+            "Newton not converged (residual {residual:.3e}, correction {correction:.3e})"
+        )),
+        Err(NewtonFailure::NonFinite) => Err("non-finite Newton correction".into()),
+    }
+}

@@ -1,0 +1,271 @@
+//! Mass removal from the top of the envelope and remeshing (split/merge).
+//!
+//! Mass loss (ENGINE.md "Mass loss"): with m measured from the centre as the Lagrangian
+//! coordinate, Δm = Ṁ Δt is taken from the outermost zones (whole zones first, then part of
+//! the next one), so every other zone keeps its mass and its s⁰. The removal is an exact
+//! subtraction of zone masses: Σ dm changes by Δm to round-off.
+//!
+//! Remeshing compares each zone with the ideal mesh ([`MeshFunction`]) at its exterior-mass
+//! position: a zone heavier than `remesh_split_ratio` ideal zones is split along the ideal
+//! mesh (children interpolated between the neighbouring zone centres, s⁰ taken from the
+//! children's own interpolated state, so that the split conserves mass exactly and the
+//! thermal energy to the accuracy of the interpolation); a zone lighter than
+//! `remesh_merge_ratio` is merged with its lighter neighbour (mass-weighted ln P, ln T, s⁰).
+
+use crate::controls::Controls;
+use crate::model::{MeshFunction, Model};
+use crate::physics::Physics;
+use crate::solver;
+use kelvin_api::Composition;
+
+/// Removes `dm_remove` grams from the top of the model (and the matching s⁰ entries).
+/// Returns the mass actually removed (equal to `dm_remove` unless fewer than two zones would
+/// remain, in which case it stops there).
+pub fn remove_mass(model: &mut Model, s_prev: &mut Vec<f64>, dm_remove: f64) -> f64 {
+    let mut rem = dm_remove;
+    let mut removed = 0.0;
+    while rem > 0.0 && model.n() > 2 {
+        if model.dm[0] > rem {
+            model.dm[0] -= rem;
+            removed += rem;
+            rem = 0.0;
+        } else {
+            rem -= model.dm[0];
+            removed += model.dm[0];
+            model.dm.remove(0);
+            model.ln_r.remove(0);
+            model.l.remove(0);
+            model.ln_p.remove(0);
+            model.ln_t.remove(0);
+            s_prev.remove(0);
+        }
+    }
+    removed
+}
+
+/// After mass removal, re-derives the zone pressures from the discrete hydrostatic rows
+/// integrated down from the boundary pressure `p_b` (the overburden that was removed no
+/// longer weighs on the layers below), and shifts ln T along the local gradient of the old
+/// structure, ∇_loc = Δ ln T / Δ ln P ∈ [0, 0.5]. Radii, masses and s⁰ are unchanged: this
+/// only gives Newton a starting point close to the new hydrostatic state.
+pub fn rebalance_pressure(model: &mut Model, p_b: f64) {
+    use kelvin_api::constants::G_CGS;
+    use std::f64::consts::PI;
+    let n = model.n();
+    let m_face = model.m_face();
+    let old_p = model.ln_p.clone();
+    let old_t = model.ln_t.clone();
+    let mut p = p_b + G_CGS * m_face[0] * model.dm[0] / (8.0 * PI * model.ln_r[0].exp().powi(4));
+    for k in 0..n {
+        if k > 0 {
+            let dmbar = 0.5 * (model.dm[k - 1] + model.dm[k]);
+            p += G_CGS * m_face[k] * dmbar / (4.0 * PI * model.ln_r[k].exp().powi(4));
+        }
+        let lp = p.ln();
+        if !lp.is_finite() {
+            return;
+        }
+        let grad = if k + 1 < n && (old_p[k + 1] - old_p[k]).abs() > 1e-12 {
+            ((old_t[k + 1] - old_t[k]) / (old_p[k + 1] - old_p[k])).clamp(0.0, 0.5)
+        } else if k > 0 && (old_p[k] - old_p[k - 1]).abs() > 1e-12 {
+            ((old_t[k] - old_t[k - 1]) / (old_p[k] - old_p[k - 1])).clamp(0.0, 0.5)
+        } else {
+            0.0
+        };
+        model.ln_t[k] = old_t[k] + grad * (lp - old_p[k]);
+        model.ln_p[k] = lp;
+    }
+}
+
+/// The ideal mesh for the current model, given the boundary pressure.
+pub fn ideal_mesh(model: &Model, p_b: f64, controls: &Controls) -> MeshFunction {
+    let m_atm = model.atmosphere_column_g(p_b);
+    let q0 = (controls.mesh_top_column_fraction * m_atm / model.m_env_g()).clamp(1e-14, 1e-2);
+    MeshFunction::new(q0, controls.mesh_uniform_weight)
+}
+
+/// Splits and merges zones towards the ideal mesh. Returns the number of zones changed.
+/// `ln_p_b`, `ln_t_b` are the boundary values used for interpolating children of zone 0.
+#[allow(clippy::too_many_arguments)]
+pub fn remesh(
+    model: &mut Model,
+    s_prev: &mut Vec<f64>,
+    phys: &Physics,
+    comp: &Composition,
+    ln_p_b: f64,
+    ln_t_b: f64,
+    controls: &Controls,
+) -> usize {
+    let mesh = ideal_mesh(model, ln_p_b.exp(), controls);
+    let n_target = controls.num_zones;
+    let m_env = model.m_env_g();
+    let dy = mesh.y(1.0) / n_target as f64;
+    let mut changed = 0;
+
+    // Split pass (top down).
+    let mut k = 0;
+    let mut q_top = 0.0;
+    while k < model.n() {
+        let dm = model.dm[k];
+        let q_bot = (q_top + dm / m_env).min(1.0);
+        let qc = 0.5 * (q_top + q_bot);
+        let ideal = mesh.ideal_dq(qc, n_target) * m_env;
+        if dm > controls.remesh_split_ratio * ideal && model.n() < 4 * n_target {
+            let y_top = mesh.y(q_top);
+            let y_bot = mesh.y(q_bot);
+            let pieces = (((y_bot - y_top) / dy).round() as usize).clamp(2, 64);
+            // Child faces uniform in y.
+            let mut qf = Vec::with_capacity(pieces + 1);
+            qf.push(q_top);
+            for j in 1..pieces {
+                let y = y_top + (y_bot - y_top) * j as f64 / pieces as f64;
+                qf.push(mesh.q_of_y(y, *qf.last().unwrap_or(&q_top)));
+            }
+            qf.push(q_bot);
+            // Neighbour centres for interpolation in ln q (zone 0 uses the boundary).
+            let (q_up, p_up, t_up) = if k == 0 {
+                (0.0, ln_p_b, ln_t_b)
+            } else {
+                (
+                    q_top - 0.5 * model.dm[k - 1] / m_env,
+                    model.ln_p[k - 1],
+                    model.ln_t[k - 1],
+                )
+            };
+            let (q_dn, p_dn, t_dn) = if k + 1 < model.n() {
+                (
+                    q_bot + 0.5 * model.dm[k + 1] / m_env,
+                    model.ln_p[k + 1],
+                    model.ln_t[k + 1],
+                )
+            } else {
+                (qc, model.ln_p[k], model.ln_t[k])
+            };
+            let (p_c, t_c) = (model.ln_p[k], model.ln_t[k]);
+            let interp = |q: f64| -> (f64, f64) {
+                // P piecewise linear in q (hydrostatic: dP/dq ∝ g/4πr², slowly varying)
+                // through (q_up, ·), (qc, ·), (q_dn, ·); ln T linear in ln P.
+                let (qa, pa, ta, qb, pb, tb) = if q <= qc {
+                    (q_up, p_up, t_up, qc, p_c, t_c)
+                } else {
+                    (qc, p_c, t_c, q_dn, p_dn, t_dn)
+                };
+                let w = if qb > qa {
+                    ((q - qa) / (qb - qa)).clamp(0.0, 1.0)
+                } else {
+                    0.0
+                };
+                let p = pa.exp() + w * (pb.exp() - pa.exp());
+                let lp = p.ln();
+                let wt = if (pb - pa).abs() > 1e-12 {
+                    (lp - pa) / (pb - pa)
+                } else {
+                    w
+                };
+                (lp, ta + wt * (tb - ta))
+            };
+            let r_top = model.ln_r[k].exp();
+            let r_bot = if k + 1 < model.n() {
+                model.ln_r[k + 1].exp()
+            } else {
+                model.r_core_cm
+            };
+            let l_top = model.l[k];
+            let l_bot = if k + 1 < model.n() {
+                model.l[k + 1]
+            } else {
+                model.l[k]
+            };
+            let mut new_dm = Vec::with_capacity(pieces);
+            let mut new_l = Vec::with_capacity(pieces);
+            let mut new_p = Vec::with_capacity(pieces);
+            let mut new_t = Vec::with_capacity(pieces);
+            let mut new_s = Vec::with_capacity(pieces);
+            let mut new_rho: Vec<f64> = Vec::with_capacity(pieces);
+            let mut ok = true;
+            let mut acc = 0.0;
+            for j in 0..pieces {
+                let d = if j + 1 == pieces {
+                    dm - acc
+                } else {
+                    (qf[j + 1] - qf[j]) * m_env
+                };
+                if !(d > 0.0) {
+                    ok = false;
+                    break;
+                }
+                acc += d;
+                let w_face = (qf[j] - q_top) / (q_bot - q_top);
+                new_l.push(l_top + w_face * (l_bot - l_top));
+                let (lp, lt) = interp(0.5 * (qf[j] + qf[j + 1]));
+                new_p.push(lp);
+                new_t.push(lt);
+                match solver::zone_state(phys, comp, lp, lt, k + 1) {
+                    Ok(z) => {
+                        new_s.push(z.s);
+                        new_rho.push(z.ln_rho.exp());
+                    }
+                    Err(_) => {
+                        ok = false;
+                        break;
+                    }
+                }
+                new_dm.push(d);
+            }
+            if ok {
+                // Face radii from the children's densities, integrating the mass equation
+                // up from the parent's bottom face: r_j³ = r_{j+1}³ + 3 dm_j / (4π ρ_j).
+                let mut r3 = r_bot.powi(3);
+                let mut new_r = vec![0.0; pieces];
+                for j in (0..pieces).rev() {
+                    r3 += 3.0 * new_dm[j] / (4.0 * std::f64::consts::PI * new_rho[j]);
+                    new_r[j] = r3.cbrt().ln();
+                }
+                let _ = r_top;
+                // Replace zone k by its children.
+                model.dm.splice(k..=k, new_dm);
+                model.ln_r.splice(k..=k, new_r);
+                model.l.splice(k..=k, new_l);
+                model.ln_p.splice(k..=k, new_p);
+                model.ln_t.splice(k..=k, new_t);
+                s_prev.splice(k..=k, new_s);
+                changed += 1;
+                q_top = q_bot;
+                k += pieces;
+                continue;
+            }
+        }
+        q_top = q_bot;
+        k += 1;
+    }
+
+    // Merge pass.
+    let mut k = 0;
+    let mut q_top = 0.0;
+    while k + 1 < model.n() && model.n() > n_target / 2 {
+        let dm = model.dm[k];
+        let qc = q_top + 0.5 * dm / m_env;
+        let ideal = mesh.ideal_dq(qc, n_target) * m_env;
+        if dm < controls.remesh_merge_ratio * ideal {
+            let j = k + 1;
+            let (d1, d2) = (model.dm[k], model.dm[j]);
+            let w1 = d1 / (d1 + d2);
+            let w2 = 1.0 - w1;
+            model.dm[k] = d1 + d2;
+            model.ln_p[k] = w1 * model.ln_p[k] + w2 * model.ln_p[j];
+            model.ln_t[k] = w1 * model.ln_t[k] + w2 * model.ln_t[j];
+            s_prev[k] = w1 * s_prev[k] + w2 * s_prev[j];
+            model.dm.remove(j);
+            model.ln_r.remove(j);
+            model.l.remove(j);
+            model.ln_p.remove(j);
+            model.ln_t.remove(j);
+            s_prev.remove(j);
+            changed += 1;
+            continue;
+        }
+        q_top += dm / m_env;
+        k += 1;
+    }
+    changed
+}

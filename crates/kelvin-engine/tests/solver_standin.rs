@@ -1,0 +1,286 @@
+//! Numerical checks of the Henyey solver with the analytic stand-in physics.
+#![allow(
+    clippy::unwrap_used,
+    clippy::expect_used,
+    clippy::panic,
+    clippy::needless_range_loop
+)]
+
+use kelvin_api::constants::{G_CGS, M_EARTH_CGS, YEAR_S};
+use kelvin_api::Composition;
+use kelvin_engine::initial::{static_model_at_entropy, Setup, StaticModel};
+use kelvin_engine::solver::{assemble, Context, Mode};
+use kelvin_engine::testing::standin_physics;
+use kelvin_engine::*;
+use std::f64::consts::PI;
+
+fn setup_static(phys: &Physics, comp: &Composition, controls: &Controls, s_kb: f64) -> StaticModel {
+    let m_core = 4.9 * M_EARTH_CGS;
+    let r_core = phys.core.radius_cm(m_core).unwrap();
+    let a = 0.1 * kelvin_api::constants::AU_CGS;
+    let set = Setup {
+        phys,
+        comp,
+        m_core_g: m_core,
+        r_core_cm: r_core,
+        m_env_g: 0.1 * M_EARTH_CGS,
+        f_bol: phys.host.f_bol_erg_cm2_s(0.0, a).unwrap(),
+        albedo: 0.0,
+        r_hill_cm: 1e11,
+        r_max_cm: 1e11,
+        controls,
+    };
+    static_model_at_entropy(&set, s_kb).unwrap()
+}
+
+#[test]
+fn static_model_satisfies_hydrostatic_equilibrium_and_the_virial_theorem() {
+    let phys = standin_physics();
+    let comp = Composition::cr16();
+    let c = Controls::default();
+    let sm = setup_static(&phys, &comp, &c, 8.0);
+    let m = &sm.model;
+    let n = m.n();
+    let mf = m.m_face();
+    // Hydrostatic equilibrium, face by face, to the Newton tolerance (relative to P).
+    let mut worst = 0.0_f64;
+    for k in 1..n {
+        let dp = m.ln_p[k].exp() - m.ln_p[k - 1].exp();
+        let g =
+            G_CGS * mf[k] * 0.5 * (m.dm[k - 1] + m.dm[k]) / (4.0 * PI * m.ln_r[k].exp().powi(4));
+        worst = worst.max(((dp - g) / m.ln_p[k].exp()).abs());
+    }
+    assert!(
+        worst < 10.0 * c.newton_tol_residual,
+        "HSE residual {worst:e}"
+    );
+    // Virial theorem for an envelope over a core (from d(4πr³P)/dm = 3P/ρ − Gm/r):
+    // ∫(3P/ρ) dm − ∫(Gm/r) dm = 4π(R³P_s − R_c³P_c).
+    let mut thermal = 0.0;
+    let mut grav = 0.0;
+    for k in 0..n {
+        let rho = sm.system.zones[k].ln_rho.exp();
+        thermal += 3.0 * m.ln_p[k].exp() / rho * m.dm[k];
+        let r3t = (3.0 * m.ln_r[k]).exp();
+        let r3b = if k + 1 < n {
+            (3.0 * m.ln_r[k + 1]).exp()
+        } else {
+            m.r_core_cm.powi(3)
+        };
+        let rc = (0.5 * (r3t + r3b)).cbrt();
+        grav += G_CGS * (mf[k] - 0.5 * m.dm[k]) / rc * m.dm[k];
+    }
+    // Face pressures: the boundary pressure at the top, and the base zone's pressure plus the
+    // half-zone overburden at the core surface.
+    let p_s = sm.system.boundary.ln_p.exp();
+    let p_c = m.ln_p[n - 1].exp()
+        + G_CGS * m.m_core_g * 0.5 * m.dm[n - 1] / (4.0 * PI * m.r_core_cm.powi(4));
+    let surface = 4.0 * PI * ((3.0 * m.ln_r[0]).exp() * p_s - m.r_core_cm.powi(3) * p_c);
+    let rel = (thermal - grav - surface) / grav;
+    println!("virial: thermal {thermal:.6e} grav {grav:.6e} surface {surface:.6e} rel {rel:.3e}");
+    // The zone-centred quadrature of a second-order scheme on 200 zones: 1e-3 of ∫Gm/r dm.
+    assert!(rel.abs() < 1e-3, "virial mismatch {rel:e}");
+}
+
+fn fd_check(ctx: &Context<'_>, model: &Model) {
+    let sys = assemble(ctx, model, true).unwrap();
+    let n = model.n();
+    let ls = ctx.l_scale;
+    let mut checked = 0;
+    let mut worst = 0.0_f64;
+    for kv in 0..n {
+        for iv in 0..4 {
+            let h = 1e-6;
+            let perturb = |sign: f64| -> Model {
+                let mut m = model.clone();
+                match iv {
+                    0 => m.ln_r[kv] += sign * h,
+                    1 => m.l[kv] += sign * h * ls,
+                    2 => m.ln_p[kv] += sign * h,
+                    _ => m.ln_t[kv] += sign * h,
+                }
+                m
+            };
+            let sp = assemble(ctx, &perturb(1.0), false).unwrap();
+            let sm = assemble(ctx, &perturb(-1.0), false).unwrap();
+            // Rows that depend on this variable: zones kv−1, kv, kv+1.
+            for kr in kv.saturating_sub(1)..(kv + 2).min(n) {
+                // Skip transport rows whose Schwarzschild branch flips under the perturbation.
+                let flips = |k: usize| {
+                    k > 0
+                        && (sp.faces[k].convective != sys.faces[k].convective
+                            || sm.faces[k].convective != sys.faces[k].convective)
+                };
+                for ir in 0..4 {
+                    if ir == 3 && flips(kr) {
+                        continue;
+                    }
+                    let fd = (sp.f[kr][ir] - sm.f[kr][ir]) / (2.0 * h);
+                    let an = if kr == kv {
+                        sys.b[kr][ir][iv]
+                    } else if kr + 1 == kv {
+                        sys.c[kr][ir][iv]
+                    } else {
+                        sys.a[kr][ir][iv]
+                    };
+                    let scale = an.abs().max(fd.abs()).max(1e-3);
+                    let err = (an - fd).abs() / scale;
+                    worst = worst.max(err);
+                    assert!(
+                        err < 1e-5,
+                        "block ({kr},{kv}) entry ({ir},{iv}): analytic {an:e} vs FD {fd:e}"
+                    );
+                    checked += 1;
+                }
+            }
+        }
+    }
+    println!("FD Jacobian: {checked} entries, worst relative error {worst:.2e}");
+}
+
+#[test]
+fn analytic_jacobian_matches_finite_differences_block_by_block() {
+    let phys = standin_physics();
+    let comp = Composition::cr16();
+    let c = Controls {
+        num_zones: 40,
+        ..Controls::default()
+    };
+    let sm = setup_static(&phys, &comp, &c, 8.0);
+    let mut model = sm.model.clone();
+    // Perturb away from equilibrium so every term is exercised.
+    for k in 0..model.n() {
+        model.ln_t[k] += 0.01 * ((k as f64) * 0.7).sin();
+        model.l[k] *= 1.0 + 0.05 * ((k as f64) * 1.3).cos();
+    }
+    let s_prev: Vec<f64> = sm.system.zones.iter().map(|z| z.s * (1.0 + 1e-4)).collect();
+    let ctx = Context {
+        phys: &phys,
+        comp: &comp,
+        age_s: 1e6 * YEAR_S,
+        f_bol: phys
+            .host
+            .f_bol_erg_cm2_s(0.0, 0.1 * kelvin_api::constants::AU_CGS)
+            .unwrap(),
+        albedo: 0.0,
+        l_scale: model.l[0].abs(),
+        mode: Mode::Evolve {
+            dt_s: 1e4 * YEAR_S,
+            s_prev: &s_prev,
+            t_base_prev: model.ln_t[model.n() - 1].exp() * 1.001,
+            cv_mcore: 1e7 * 4.9 * M_EARTH_CGS,
+            l_radio: 1e20,
+        },
+        boundary_guess: None,
+    };
+    fd_check(&ctx, &model);
+    let ctx_static = Context {
+        mode: Mode::StaticEntropy(8.0 * kelvin_engine::solver::S_UNIT),
+        ..ctx
+    };
+    fd_check(&ctx_static, &model);
+}
+
+fn standin_spec(mass_loss: bool) -> PlanetSpec {
+    PlanetSpec {
+        initial: InitialState::EntropyKb(8.0),
+        mass_loss,
+        ..PlanetSpec::with_total_mass(5.0, 0.02)
+    }
+}
+
+#[test]
+fn energy_budget_without_mass_loss() {
+    // ∫(L_int − L_radio) dt equals the drop of E = Σ dm (u − Gm/r) + c_v M_c T_base.
+    let phys = standin_physics();
+    let mut rec = HistoryRecorder::default();
+    let s = evolve(&standin_spec(false), &phys, &Controls::default(), &mut rec).unwrap();
+    assert_eq!(s.stop, StopReason::MaxAge);
+    let first = &rec.rows[0];
+    let last = rec.rows.last().unwrap();
+    let mut radiated = 0.0;
+    for r in &rec.rows[1..] {
+        radiated += (r.l_int_erg_s - r.l_radio_erg_s) * r.dt * YEAR_S;
+    }
+    let de = last.e_total_erg - first.e_total_erg;
+    let rel = (de + radiated) / radiated;
+    println!("energy: ΔE = {de:.6e}, ∫L dt = {radiated:.6e}, relative error {rel:.3e}");
+    // Backward Euler in T ds (first order in Δt) against the exact Δu + PΔv: 0.2 % of ∫L dt
+    // for the default time-step targets.
+    assert!(rel.abs() < 2e-3);
+    assert!((rel - last.rel_e_err).abs() < 1e-6);
+}
+
+#[test]
+fn mass_removed_equals_integrated_mdot() {
+    let phys = standin_physics();
+    let mut rec = HistoryRecorder::default();
+    let spec = standin_spec(true);
+    let s = evolve(&spec, &phys, &Controls::default(), &mut rec).unwrap();
+    let m0 = rec.rows[0].mass_mearth * M_EARTH_CGS;
+    let m1 = rec.rows.last().unwrap().mass_mearth * M_EARTH_CGS;
+    let integral: f64 = rec.rows[1..]
+        .iter()
+        .map(|r| r.mdot_g_s * r.dt * YEAR_S)
+        .sum();
+    println!(
+        "mass loss: ∫Ṁdt = {integral:.10e} g, lost = {:.10e} g, M0 − M = {:.10e} g, stop {:?}",
+        s.mass_lost_g,
+        m0 - m1,
+        s.stop
+    );
+    assert!(integral > 0.0);
+    assert!((s.mass_lost_g / integral - 1.0).abs() < 1e-12);
+    // The history's masses are the zone sums: equal to M0 − ∫Ṁdt to round-off of M_p.
+    assert!(((m0 - m1) - integral).abs() < 1e-12 * m0);
+    // No mass loss before the start age.
+    for r in &rec.rows {
+        if r.star_age < Controls::default().mass_loss_start_yr * (1.0 - 1e-9) {
+            assert_eq!(r.mdot_g_s, 0.0);
+        }
+    }
+}
+
+#[test]
+fn invalid_input_is_an_error_before_anything_runs() {
+    let phys = standin_physics();
+    for f in [0.0, 1.0, -0.5, 2.0] {
+        let spec = PlanetSpec::with_total_mass(5.0, f);
+        let e = evolve(&spec, &phys, &Controls::default(), &mut NullObserver).unwrap_err();
+        assert!(matches!(e, EngineError::Input(_)), "{e}");
+    }
+    let spec = PlanetSpec::with_total_mass(-1.0, 0.1);
+    assert!(matches!(
+        evolve(&spec, &phys, &Controls::default(), &mut NullObserver),
+        Err(EngineError::Input(_))
+    ));
+    let bad = Controls {
+        dt_max_growth: 0.5,
+        ..Controls::default()
+    };
+    assert!(matches!(
+        evolve(&standin_spec(false), &phys, &bad, &mut NullObserver),
+        Err(EngineError::Input(_))
+    ));
+}
+
+#[test]
+fn a_planet_stripped_by_strong_escape_stops_as_a_bare_core() {
+    use kelvin_engine::testing::ConstantSun;
+    use std::sync::Arc;
+    let mut phys = standin_physics();
+    phys.host = Arc::new(ConstantSun {
+        l_xuv_erg_s: 1e-3 * kelvin_api::constants::L_SUN_CGS,
+    });
+    let spec = PlanetSpec {
+        initial: InitialState::EntropyKb(7.0),
+        ..PlanetSpec::with_total_mass(3.0, 0.005)
+    };
+    let s = evolve(&spec, &phys, &Controls::default(), &mut NullObserver).unwrap();
+    match s.stop {
+        StopReason::EnvelopeStripped { age_yr } => {
+            assert!(age_yr > Controls::default().mass_loss_start_yr && age_yr < 1e10)
+        }
+        other => panic!("expected stripping, got {other:?}"),
+    }
+}
