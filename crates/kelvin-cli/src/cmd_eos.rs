@@ -9,6 +9,7 @@ use std::path::PathBuf;
 
 /// Arguments of `kelvin eos`.
 #[derive(Args, Debug)]
+#[command(allow_negative_numbers = true)]
 pub struct EosArgs {
     /// Pressure [bar] (1 bar = 1e6 dyn cm⁻²); give this or --rho-cgs.
     #[arg(long, conflicts_with = "rho_cgs", required_unless_present = "rho_cgs")]

@@ -4,6 +4,7 @@ use clap::{Parser, Subcommand};
 use std::process::ExitCode;
 
 mod cmd_eos;
+mod cmd_evolve;
 
 /// kelvin — evolution of planets with H/He envelopes (Henyey solver; Chen & Rogers 2016).
 #[derive(Parser)]
@@ -17,6 +18,8 @@ struct Cli {
 enum Command {
     /// Print every equation-of-state quantity at one (P, T) or (ρ, T) point.
     Eos(cmd_eos::EosArgs),
+    /// Evolve one planet and write its run directory (history, profiles, run.json).
+    Evolve(cmd_evolve::EvolveArgs),
     /// Print every configuration key with unit, default and meaning.
     Defaults,
 }
@@ -25,6 +28,7 @@ fn main() -> ExitCode {
     let cli = Cli::parse();
     let result = match cli.command {
         Command::Eos(a) => cmd_eos::run(&a),
+        Command::Evolve(a) => cmd_evolve::run(&a),
         Command::Defaults => {
             print!("{}", kelvin::config::defaults_toml());
             Ok(())

@@ -39,7 +39,7 @@ pub enum ConfigError {
         suggestion: Option<String>,
     },
     /// A key that does not exist in its section.
-    #[error("{origin}: unknown key `{key}` in [{section}]{}", hint(.suggestion))]
+    #[error("{origin}: unknown key `{key}` in [{section}]{}", key_hint(.suggestion, .valid))]
     UnknownKey {
         /// File name.
         origin: String,
@@ -49,6 +49,8 @@ pub enum ConfigError {
         key: String,
         /// The nearest valid key.
         suggestion: Option<String>,
+        /// Every valid key of the section.
+        valid: Vec<String>,
     },
     /// A value outside its allowed range, or keys that contradict each other.
     #[error("invalid [{section}] {key} = {value}: {reason}")]
@@ -62,6 +64,13 @@ pub enum ConfigError {
         /// What is allowed.
         reason: String,
     },
+}
+
+fn key_hint(s: &Option<String>, valid: &[String]) -> String {
+    match s {
+        Some(k) => format!(" (did you mean `{k}`?)"),
+        None => format!(" (valid keys: {})", valid.join(", ")),
+    }
 }
 
 fn hint(s: &Option<String>) -> String {
@@ -89,6 +98,15 @@ pub struct PlanetConfig {
     /// Bolometric flux at the planet [F⊕]; give this or `a_au`.
     #[serde(skip_serializing_if = "Option::is_none")]
     pub flux_fearth: Option<f64>,
+    /// Initial specific entropy at the envelope base [k_B/baryon] (default: CR16's recipe).
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub initial_entropy_kb: Option<f64>,
+    /// Initial intrinsic luminosity [erg s⁻¹] (default: CR16's recipe).
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub initial_luminosity_erg_s: Option<f64>,
+    /// Initial radius at τ = 2/3 [R⊕] (default: CR16's recipe).
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub initial_radius_rearth: Option<f64>,
 }
 
 /// Core composition names accepted in the config (mapped onto the core models).
@@ -148,6 +166,21 @@ impl Documented for PlanetConfig {
             key: "flux_fearth",
             unit: "F_earth",
             doc: "bolometric flux at the planet, 1 F_earth = L_sun/(4 pi AU^2) (give a_au or flux_fearth)",
+        },
+        FieldDoc {
+            key: "initial_entropy_kb",
+            unit: "k_B/baryon",
+            doc: "initial envelope-base entropy; default CR16 §2.1: s_max = 2.1662 log10(M_p/M_earth) + 10.6855 for M_p >= 17, else the hottest bound envelope",
+        },
+        FieldDoc {
+            key: "initial_luminosity_erg_s",
+            unit: "erg s^-1",
+            doc: "initial intrinsic luminosity, instead of the entropy",
+        },
+        FieldDoc {
+            key: "initial_radius_rearth",
+            unit: "R_earth",
+            doc: "initial radius at tau = 2/3, instead of the entropy",
         },
     ];
 }
@@ -298,6 +331,93 @@ impl Documented for RunConfig {
     ];
 }
 
+/// `[atm]`: the irradiated grey atmosphere and outer boundary (Guillot 2010 eq. 49).
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[serde(default, deny_unknown_fields)]
+pub struct AtmConfig {
+    /// Thermal optical depth of the outer boundary.
+    pub tau_boundary: f64,
+    /// Visible opacity κ_v [cm² g⁻¹].
+    pub kappa_v_cm2_g: f64,
+    /// Bond albedo.
+    pub bond_albedo: f64,
+}
+
+impl Default for AtmConfig {
+    fn default() -> Self {
+        let p = kelvin_planet::atm::Guillot10Params::default();
+        Self {
+            tau_boundary: p.tau_boundary,
+            kappa_v_cm2_g: p.kappa_v_cm2_g,
+            bond_albedo: p.bond_albedo,
+        }
+    }
+}
+
+impl Documented for AtmConfig {
+    const SECTION: &'static str = "atm";
+    const FIELDS: &'static [FieldDoc] = &[
+        FieldDoc {
+            key: "tau_boundary",
+            unit: "",
+            doc: "thermal optical depth of the outer boundary (CR16 §2.2 after Owen & Wu 2013: fixed tau; radii quoted at 2/3)",
+        },
+        FieldDoc {
+            key: "kappa_v_cm2_g",
+            unit: "cm^2 g^-1",
+            doc: "visible opacity kappa_v of Guillot (2010) eq. 49 (MESA default atm_irradiated_kap_v)",
+        },
+        FieldDoc {
+            key: "bond_albedo",
+            unit: "",
+            doc: "Bond albedo, T_eq^4 = (1 - A) F / (4 sigma); CR16's Fortney et al. (2007) values not located, 0 by default",
+        },
+    ];
+}
+
+/// `[escape]`: photo-evaporation (CR16 §2.3).
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[serde(default, deny_unknown_fields)]
+pub struct EscapeConfig {
+    /// Heating efficiency ε of the energy-limited rate.
+    pub efficiency: f64,
+    /// Which rate is imposed: "lesser", "energy_limited" or "recombination_limited".
+    pub regime: String,
+    /// XUV history: "ribas05" or "cr16_lineage".
+    pub xuv: String,
+}
+
+impl Default for EscapeConfig {
+    fn default() -> Self {
+        Self {
+            efficiency: 0.1,
+            regime: "lesser".into(),
+            xuv: "ribas05".into(),
+        }
+    }
+}
+
+impl Documented for EscapeConfig {
+    const SECTION: &'static str = "escape";
+    const FIELDS: &'static [FieldDoc] = &[
+        FieldDoc {
+            key: "efficiency",
+            unit: "",
+            doc: "energy-limited heating efficiency epsilon (CR16 eq. 1: 0.1)",
+        },
+        FieldDoc {
+            key: "regime",
+            unit: "-",
+            doc: "imposed rate: lesser (CR16: min of energy-limited and Murray-Clay 2009 rr-limited), energy_limited, recombination_limited",
+        },
+        FieldDoc {
+            key: "xuv",
+            unit: "-",
+            doc: "host XUV history: ribas05 (29.7 (t/Gyr)^-1.23 erg cm^-2 s^-1 at 1 AU, saturated before 0.1 Gyr) or cr16_lineage (log10 L_EUV = 29.12 - 1.24 log10 t/Gyr)",
+        },
+    ];
+}
+
 /// The whole configuration of one run.
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize, Default)]
 #[serde(default, deny_unknown_fields)]
@@ -310,6 +430,12 @@ pub struct Config {
     pub eos: EosConfig,
     /// `[run]`.
     pub run: RunConfig,
+    /// `[atm]`.
+    pub atm: AtmConfig,
+    /// `[escape]`.
+    pub escape: EscapeConfig,
+    /// `[controls]`: numerical controls of the solver.
+    pub controls: kelvin_engine::Controls,
 }
 
 /// Section name → documented keys, for every section of [`Config`].
@@ -319,6 +445,12 @@ pub fn sections() -> Vec<(&'static str, &'static [FieldDoc])> {
         (HostConfig::SECTION, HostConfig::FIELDS),
         (EosConfig::SECTION, EosConfig::FIELDS),
         (RunConfig::SECTION, RunConfig::FIELDS),
+        (AtmConfig::SECTION, AtmConfig::FIELDS),
+        (EscapeConfig::SECTION, EscapeConfig::FIELDS),
+        (
+            kelvin_engine::Controls::SECTION,
+            kelvin_engine::Controls::FIELDS,
+        ),
     ]
 }
 
@@ -369,6 +501,7 @@ fn check_keys(table: &toml::Table, origin: &str) -> Result<(), ConfigError> {
                         section: name.clone(),
                         key: key.clone(),
                         suggestion: nearest(key, fields.iter().map(|f| f.key)).map(str::to_string),
+                        valid: fields.iter().map(|f| f.key.to_string()).collect(),
                     });
                 }
             }

@@ -67,7 +67,11 @@ fn fmt_mesa(c: &Cell, non_finite: &mut usize) -> String {
             format!("{:>40}", "-1.0000000000000000e+99")
         }
         Cell::I(i) => format!("{i:>40}"),
-        Cell::S(s) => format!("{:>40}", format!("\"{s}\"")),
+        // mesa_reader splits header lines on whitespace: no blanks inside a string.
+        Cell::S(s) => format!(
+            "{:>40}",
+            format!("\"{}\"", s.replace(char::is_whitespace, "_"))
+        ),
     }
 }
 
@@ -192,7 +196,7 @@ mod tests {
         let (s, nf) = table().to_mesa_string().unwrap();
         let lines: Vec<&str> = s.lines().collect();
         assert!(lines[1].contains("version_number") && lines[1].contains("initial_mass"));
-        assert!(lines[2].contains("\"kelvin 0.1\""));
+        assert!(lines[2].contains("\"kelvin_0.1\""));
         assert!(lines[3].is_empty());
         assert!(lines[5].contains("model_number") && lines[5].contains("star_age"));
         assert_eq!(lines.len(), 8);

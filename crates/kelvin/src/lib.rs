@@ -8,6 +8,7 @@
 pub mod config;
 pub mod io;
 pub mod physics;
+pub mod run;
 mod suggest;
 
 pub use kelvin_api::{constants, Composition, Eos, EosState, Opacity};

@@ -1,6 +1,6 @@
 //! Builds the microphysics objects named in a [`Config`](crate::config::Config).
 
-use crate::config::{ConfigError, EosConfig};
+use crate::config::{Config, ConfigError, EosConfig};
 use kelvin_api::{Composition, Eos};
 use kelvin_eos::cms19::{Cms19, Cms19Table};
 use kelvin_eos::{MetalTreatment, Scvh95, Scvh95Options};
@@ -73,4 +73,361 @@ pub fn build_eos(cfg: &EosConfig) -> Result<Arc<dyn Eos>, PhysicsError> {
         }
         .into()),
     }
+}
+
+/// Microphysics tables shared by every run of a process (parsed once).
+#[derive(Clone)]
+pub struct SharedTables {
+    /// The EOS of the `[eos]` section.
+    pub eos: Arc<dyn Eos>,
+    /// The MESA r7623 opacity combination (Freedman low-T + OPAL GS98).
+    pub opacity: Arc<dyn kelvin_api::Opacity>,
+    /// The composition both were built for.
+    pub composition: Composition,
+}
+
+impl SharedTables {
+    /// Parses the tables for the `[eos]` section of `cfg`.
+    pub fn load(cfg: &EosConfig) -> Result<Self, PhysicsError> {
+        let comp = composition(cfg)?;
+        let eos = build_eos(cfg)?;
+        let kap = kelvin_kap::Cr16Opacity::new(kelvin_kap::Cr16Options {
+            cache_composition: Some(comp),
+            ..kelvin_kap::Cr16Options::default()
+        })?;
+        Ok(Self {
+            eos,
+            opacity: Arc::new(kap),
+            composition: comp,
+        })
+    }
+}
+
+/// Everything one evolution needs: the planet, its physics and the solver controls.
+pub struct RunSetup {
+    /// The planet and run description, in the engine's terms.
+    pub spec: kelvin_engine::PlanetSpec,
+    /// The physics bundle.
+    pub physics: kelvin_engine::Physics,
+    /// Numerical controls.
+    pub controls: kelvin_engine::Controls,
+}
+
+fn invalid(section: &'static str, key: &'static str, value: f64, reason: &str) -> ConfigError {
+    ConfigError::Invalid {
+        section,
+        key,
+        value: value.to_string(),
+        reason: reason.into(),
+    }
+}
+
+/// Checks every value of a configuration that can be checked without running anything.
+pub fn validate(cfg: &Config) -> Result<(), ConfigError> {
+    let p = &cfg.planet;
+    let m = p.mass_mearth.ok_or_else(|| ConfigError::Invalid {
+        section: "planet",
+        key: "mass_mearth",
+        value: "(unset)".into(),
+        reason: "the total planet mass is required".into(),
+    })?;
+    if !(m.is_finite() && m > 0.0) {
+        return Err(invalid(
+            "planet",
+            "mass_mearth",
+            m,
+            "must be a positive number of Earth masses",
+        ));
+    }
+    let f = p.f_env.ok_or_else(|| ConfigError::Invalid {
+        section: "planet",
+        key: "f_env",
+        value: "(unset)".into(),
+        reason: "the envelope mass fraction is required".into(),
+    })?;
+    if !(f.is_finite() && f > 0.0 && f < 1.0) {
+        return Err(invalid(
+            "planet",
+            "f_env",
+            f,
+            "must lie strictly between 0 and 1 (M_env / M_p)",
+        ));
+    }
+    match (p.a_au, p.flux_fearth) {
+        (Some(_), Some(_)) => {
+            return Err(ConfigError::Invalid {
+                section: "planet",
+                key: "a_au",
+                value: "set together with flux_fearth".into(),
+                reason: "give the orbit or the flux, not both".into(),
+            })
+        }
+        (None, None) => {
+            return Err(ConfigError::Invalid {
+                section: "planet",
+                key: "a_au",
+                value: "(unset)".into(),
+                reason: "give planet.a_au or planet.flux_fearth".into(),
+            })
+        }
+        (Some(a), None) if !(a.is_finite() && a > 0.0) => {
+            return Err(invalid(
+                "planet",
+                "a_au",
+                a,
+                "must be a positive distance in AU",
+            ))
+        }
+        (None, Some(s)) if !(s.is_finite() && s > 0.0) => {
+            return Err(invalid(
+                "planet",
+                "flux_fearth",
+                s,
+                "must be a positive flux in F_earth",
+            ))
+        }
+        _ => {}
+    }
+    let inits = [
+        p.initial_entropy_kb,
+        p.initial_luminosity_erg_s,
+        p.initial_radius_rearth,
+    ];
+    if inits.iter().filter(|v| v.is_some()).count() > 1 {
+        return Err(ConfigError::Invalid {
+            section: "planet",
+            key: "initial_entropy_kb",
+            value: "several initial-state keys".into(),
+            reason: "give at most one of initial_entropy_kb, initial_luminosity_erg_s, initial_radius_rearth".into(),
+        });
+    }
+    for v in inits.into_iter().flatten() {
+        if !(v.is_finite() && v > 0.0) {
+            return Err(invalid("planet", "initial_*", v, "must be positive"));
+        }
+    }
+    let h = &cfg.host;
+    if !(h.luminosity_lsun.is_finite() && h.luminosity_lsun > 0.0) {
+        return Err(invalid(
+            "host",
+            "luminosity_lsun",
+            h.luminosity_lsun,
+            "must be positive",
+        ));
+    }
+    if !(h.mass_msun.is_finite() && h.mass_msun > 0.0) {
+        return Err(invalid(
+            "host",
+            "mass_msun",
+            h.mass_msun,
+            "must be positive",
+        ));
+    }
+    let r = &cfg.run;
+    if !(r.age_gyr.is_finite() && r.age_gyr > 0.0) {
+        return Err(invalid(
+            "run",
+            "age_gyr",
+            r.age_gyr,
+            "must be a positive age in Gyr",
+        ));
+    }
+    let a = &cfg.atm;
+    if !(a.tau_boundary.is_finite() && a.tau_boundary > 0.0) {
+        return Err(invalid(
+            "atm",
+            "tau_boundary",
+            a.tau_boundary,
+            "must be positive",
+        ));
+    }
+    if !(a.kappa_v_cm2_g.is_finite() && a.kappa_v_cm2_g > 0.0) {
+        return Err(invalid(
+            "atm",
+            "kappa_v_cm2_g",
+            a.kappa_v_cm2_g,
+            "must be positive",
+        ));
+    }
+    if !(a.bond_albedo.is_finite() && (0.0..1.0).contains(&a.bond_albedo)) {
+        return Err(invalid(
+            "atm",
+            "bond_albedo",
+            a.bond_albedo,
+            "must lie in [0, 1)",
+        ));
+    }
+    let e = &cfg.escape;
+    if !(e.efficiency.is_finite() && e.efficiency > 0.0 && e.efficiency <= 1.0) {
+        return Err(invalid(
+            "escape",
+            "efficiency",
+            e.efficiency,
+            "must lie in (0, 1]",
+        ));
+    }
+    escape_mode(&e.regime)?;
+    xuv_law(&e.xuv)?;
+    Ok(())
+}
+
+fn escape_mode(s: &str) -> Result<kelvin_planet::EscapeMode, ConfigError> {
+    match s {
+        "lesser" => Ok(kelvin_planet::EscapeMode::Lesser),
+        "energy_limited" => Ok(kelvin_planet::EscapeMode::EnergyLimited),
+        "recombination_limited" => Ok(kelvin_planet::EscapeMode::RecombinationLimited),
+        other => Err(ConfigError::Invalid {
+            section: "escape",
+            key: "regime",
+            value: other.into(),
+            reason: "expected lesser, energy_limited or recombination_limited".into(),
+        }),
+    }
+}
+
+fn xuv_law(s: &str) -> Result<kelvin_planet::host::XuvLaw, ConfigError> {
+    match s {
+        "ribas05" => Ok(kelvin_planet::host::XuvLaw::default()),
+        "cr16_lineage" => Ok(kelvin_planet::host::XuvLaw::cr16_lineage()),
+        other => Err(ConfigError::Invalid {
+            section: "escape",
+            key: "xuv",
+            value: other.into(),
+            reason: "expected ribas05 or cr16_lineage".into(),
+        }),
+    }
+}
+
+/// The engine's planet description for a validated configuration.
+pub fn planet_spec(cfg: &Config, comp: Composition) -> kelvin_engine::PlanetSpec {
+    use crate::config::CoreChoice;
+    use kelvin_engine::{CoreKind, InitialState};
+    let p = &cfg.planet;
+    let initial = match (
+        p.initial_entropy_kb,
+        p.initial_luminosity_erg_s,
+        p.initial_radius_rearth,
+    ) {
+        (Some(s), _, _) => InitialState::EntropyKb(s),
+        (_, Some(l), _) => InitialState::LuminosityErgS(l),
+        (_, _, Some(r)) => InitialState::RadiusRearth(r),
+        _ => InitialState::Default,
+    };
+    kelvin_engine::PlanetSpec {
+        core_mass_mearth: None,
+        mass_mearth: p.mass_mearth,
+        f_env: p.f_env,
+        envelope_mass_mearth: None,
+        core_kind: match p.core {
+            CoreChoice::Rocky => CoreKind::Rocky,
+            CoreChoice::Icerock => CoreKind::IceRock,
+            CoreChoice::Icerock5050 => CoreKind::IceRock5050,
+        },
+        a_au: p.a_au,
+        flux_fearth: p.flux_fearth,
+        bond_albedo: cfg.atm.bond_albedo,
+        composition: comp,
+        initial,
+        max_age_yr: cfg.run.age_gyr * 1.0e9,
+        mass_loss: cfg.run.mass_loss,
+    }
+}
+
+/// Builds the planet, physics and controls of one run from a configuration, sharing `tables`.
+pub fn build_run(cfg: &Config, tables: &SharedTables) -> Result<RunSetup, BuildError> {
+    use kelvin_engine::adapters::{Guillot10Boundary, HeavyCoreModel, PlanetEscape, PlanetHost};
+    use kelvin_planet as kp;
+    validate(cfg)?;
+    let spec = planet_spec(cfg, tables.composition);
+    let resolved = spec.resolve().map_err(BuildError::Input)?;
+    let atm = kp::Guillot10::new(kp::Guillot10Params {
+        tau_boundary: cfg.atm.tau_boundary,
+        kappa_v_cm2_g: cfg.atm.kappa_v_cm2_g,
+        bond_albedo: cfg.atm.bond_albedo,
+        ..kp::Guillot10Params::default()
+    })
+    .map_err(|e| BuildError::Planet(e.to_string()))?;
+    let kind = match spec.core_kind {
+        kelvin_engine::CoreKind::Rocky => kp::CoreKind::Rocky,
+        kelvin_engine::CoreKind::IceRock => kp::CoreKind::IceRock,
+        kelvin_engine::CoreKind::IceRock5050 => kp::CoreKind::IceRock5050,
+    };
+    let core = kp::HeavyCore::new(
+        &kp::HeavyCoreParams {
+            kind,
+            ..kp::HeavyCoreParams::default()
+        },
+        resolved.m_core_g,
+    )
+    .map_err(|e| BuildError::Planet(e.to_string()))?;
+    let host = kp::Host::new(kp::HostParams {
+        mass_msun: cfg.host.mass_msun,
+        luminosity: kp::host::LuminosityHistory::Constant {
+            l_bol_lsun: cfg.host.luminosity_lsun,
+        },
+        xuv: xuv_law(&cfg.escape.xuv)?,
+        ..kp::HostParams::default()
+    })
+    .map_err(|e| BuildError::Planet(e.to_string()))?;
+    let escape = kp::MurrayClay09::new(kp::EscapeParams {
+        mode: escape_mode(&cfg.escape.regime)?,
+        efficiency: cfg.escape.efficiency,
+        ..kp::EscapeParams::default()
+    })
+    .map_err(|e| BuildError::Planet(e.to_string()))?;
+    let physics = kelvin_engine::Physics {
+        eos: tables.eos.clone(),
+        opacity: tables.opacity.clone(),
+        boundary: Arc::new(Guillot10Boundary(atm)),
+        core: Arc::new(HeavyCoreModel {
+            core,
+            thermal_inertia: true,
+        }),
+        host: Arc::new(PlanetHost(host)),
+        escape: Some(Arc::new(PlanetEscape(escape))),
+    };
+    Ok(RunSetup {
+        spec,
+        physics,
+        controls: cfg.controls.clone(),
+    })
+}
+
+/// Errors assembling a run.
+#[derive(Debug, Error)]
+#[non_exhaustive]
+pub enum BuildError {
+    /// The configuration is invalid.
+    #[error(transparent)]
+    Config(#[from] ConfigError),
+    /// The engine refused the planet description.
+    #[error("planet: {0}")]
+    Input(kelvin_engine::InputError),
+    /// A physics module refused its parameters.
+    #[error("physics: {0}")]
+    Planet(String),
+}
+
+/// SHA-256 checksums of the tables embedded in the binary, as (file, hex digest).
+pub fn table_checksums() -> Vec<(String, String)> {
+    let lists = [
+        (
+            "scvh95",
+            include_str!("../../kelvin-eos/data/scvh95/SHA256SUMS"),
+        ),
+        ("kap", include_str!("../../kelvin-kap/data/SHA256SUMS")),
+    ];
+    let mut out = Vec::new();
+    for (set, text) in lists {
+        for line in text.lines() {
+            let mut it = line.split_whitespace();
+            if let (Some(sum), Some(file)) = (it.next(), it.next()) {
+                out.push((
+                    format!("{set}/{}", file.trim_start_matches('*')),
+                    sum.to_string(),
+                ));
+            }
+        }
+    }
+    out
 }

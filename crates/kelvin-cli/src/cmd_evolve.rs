@@ -1,0 +1,157 @@
+//! `kelvin evolve`: one planet, one run directory.
+
+use clap::{Args, ValueEnum};
+use indicatif::{ProgressBar, ProgressStyle};
+use kelvin::config::{Config, CoreChoice};
+use kelvin::physics::{validate, SharedTables};
+use kelvin::run::evolve_to_dir;
+use std::io::IsTerminal;
+use std::path::PathBuf;
+use std::str::FromStr;
+
+/// On or off.
+#[derive(Debug, Clone, Copy, ValueEnum)]
+pub enum OnOff {
+    /// Switched on.
+    On,
+    /// Switched off.
+    Off,
+}
+
+/// Arguments of `kelvin evolve`: a config file, flags, or both (flags win).
+#[derive(Args, Debug)]
+#[command(allow_negative_numbers = true)]
+pub struct EvolveArgs {
+    /// TOML configuration (see `kelvin defaults`); flags override its values.
+    pub config: Option<PathBuf>,
+    /// Total initial planet mass [M⊕].
+    #[arg(long)]
+    pub mass_mearth: Option<f64>,
+    /// Initial envelope mass fraction M_env/M_p, 0 < f_env < 1.
+    #[arg(long)]
+    pub f_env: Option<f64>,
+    /// Orbital semi-major axis [AU] (or --flux-fearth).
+    #[arg(long, conflicts_with = "flux_fearth")]
+    pub a_au: Option<f64>,
+    /// Bolometric flux at the planet [F⊕] (or --a-au).
+    #[arg(long)]
+    pub flux_fearth: Option<f64>,
+    /// Core composition: rocky, icerock or icerock5050.
+    #[arg(long)]
+    pub core: Option<String>,
+    /// Stop at this age [Gyr].
+    #[arg(long)]
+    pub age_gyr: Option<f64>,
+    /// Photo-evaporative mass loss.
+    #[arg(long, value_enum)]
+    pub mass_loss: Option<OnOff>,
+    /// Output directory.
+    #[arg(long)]
+    pub out: Option<PathBuf>,
+    /// Host bolometric luminosity [L☉] (default: the Sun).
+    #[arg(long)]
+    pub host_lsun: Option<f64>,
+    /// Host mass [M☉] (default: the Sun).
+    #[arg(long)]
+    pub host_msun: Option<f64>,
+    /// No progress bar even on a terminal.
+    #[arg(long)]
+    pub quiet: bool,
+}
+
+/// Builds the configuration from the file and the flags.
+pub fn config_from(a: &EvolveArgs) -> Result<Config, Box<dyn std::error::Error>> {
+    let mut cfg = match &a.config {
+        Some(p) => Config::from_file(p)?,
+        None => Config::default(),
+    };
+    let p = &mut cfg.planet;
+    if a.mass_mearth.is_some() {
+        p.mass_mearth = a.mass_mearth;
+    }
+    if a.f_env.is_some() {
+        p.f_env = a.f_env;
+    }
+    if a.a_au.is_some() {
+        p.a_au = a.a_au;
+        p.flux_fearth = None;
+    }
+    if a.flux_fearth.is_some() {
+        p.flux_fearth = a.flux_fearth;
+        p.a_au = None;
+    }
+    if let Some(c) = &a.core {
+        p.core = CoreChoice::from_str(c)?;
+    }
+    if let Some(t) = a.age_gyr {
+        cfg.run.age_gyr = t;
+    }
+    if let Some(m) = a.mass_loss {
+        cfg.run.mass_loss = matches!(m, OnOff::On);
+    }
+    if let Some(o) = &a.out {
+        cfg.run.out = o.clone();
+    }
+    if let Some(l) = a.host_lsun {
+        cfg.host.luminosity_lsun = l;
+    }
+    if let Some(m) = a.host_msun {
+        cfg.host.mass_msun = m;
+    }
+    validate(&cfg)?;
+    Ok(cfg)
+}
+
+/// Runs `kelvin evolve`.
+pub fn run(a: &EvolveArgs) -> Result<(), Box<dyn std::error::Error>> {
+    let cfg = config_from(a)?;
+    let tables = SharedTables::load(&cfg.eos)?;
+    let show = !a.quiet && std::io::stderr().is_terminal();
+    let age_max = cfg.run.age_gyr * 1.0e9;
+    let bar = if show {
+        let b = ProgressBar::new(1000);
+        b.set_style(
+            ProgressStyle::with_template("{elapsed_precise} [{bar:30}] {msg}")
+                .unwrap_or_else(|_| ProgressStyle::default_bar()),
+        );
+        Some(b)
+    } else {
+        None
+    };
+    let update = |row: &kelvin_engine::HistoryRow| {
+        if let Some(b) = &bar {
+            let frac = if row.star_age > 0.0 {
+                (row.star_age.ln() - 1.0e5f64.ln()) / (age_max.ln() - 1.0e5f64.ln())
+            } else {
+                0.0
+            };
+            b.set_position((frac.clamp(0.0, 1.0) * 1000.0) as u64);
+            b.set_message(format!(
+                "age {:.3e} yr  R {:.3} R⊕  f_env {:.4}  step {}",
+                row.star_age, row.radius_rearth, row.f_env, row.model_number
+            ));
+        }
+    };
+    let out = evolve_to_dir(&cfg, &tables, Some(&update))?;
+    if let Some(b) = &bar {
+        b.finish_and_clear();
+    }
+    let s = &out.summary;
+    println!("run directory: {}", cfg.run.out.display());
+    println!("stop reason:   {} ({:?})", s.stop.label(), s.stop);
+    if let Some(r) = &s.final_row {
+        println!(
+            "final state:   age {:.4e} yr, R = {:.4} R⊕ (tau = 2/3), M = {:.4} M⊕, f_env = {:.5}, T_eff = {:.1} K",
+            r.star_age, r.radius_rearth, r.mass_mearth, r.f_env, r.t_eff_k
+        );
+    }
+    println!(
+        "numerics:      {} steps, {} retries, {} Newton iterations, mass lost {:.4e} g, wall {:.3} s",
+        s.steps, s.retries, s.newton_iterations, s.mass_lost_g, s.wall_time_s
+    );
+    println!(
+        "written:       history.data, history.csv ({} rows), {} profiles, profiles.index, run.json",
+        out.history_rows, out.profiles
+    );
+    Ok(())
+}

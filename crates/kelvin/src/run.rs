@@ -1,0 +1,371 @@
+//! One evolution written to a run directory: `history.data`, `profile<N>.data`,
+//! `profiles.index` (MESA text format), `history.csv` and `run.json`.
+
+use crate::config::Config;
+use crate::io::{profiles_index, write_atomic, Cell, OutputError, Table};
+use crate::physics::{build_run, BuildError, SharedTables};
+use kelvin_api::constants::M_EARTH_CGS;
+use kelvin_engine::{HistoryRow, Observer, Profile, RunSummary};
+use std::path::Path;
+use thiserror::Error;
+
+/// Errors of a run.
+#[derive(Debug, Error)]
+#[non_exhaustive]
+pub enum RunError {
+    /// The configuration or physics could not be assembled (nothing was written).
+    #[error(transparent)]
+    Build(#[from] BuildError),
+    /// The engine refused to start (nothing was written).
+    #[error("engine: {0}")]
+    Engine(#[from] kelvin_engine::EngineError),
+    /// Output could not be written.
+    #[error(transparent)]
+    Output(#[from] OutputError),
+    /// The run directory exists and holds an earlier run.
+    #[error("{0} already holds a run (history.data); set run.overwrite = true or choose another directory")]
+    Exists(String),
+}
+
+/// History column names, in output order (MESA names where they overlap).
+pub const HISTORY_COLUMNS: &[&str] = &[
+    "model_number",
+    "star_age",
+    "log_dt",
+    "num_zones",
+    "mass_mearth",
+    "core_mass_mearth",
+    "envelope_mass_mearth",
+    "f_env",
+    "radius_rearth",
+    "boundary_radius_rearth",
+    "visible_radius_rearth",
+    "core_radius_rearth",
+    "teff_k",
+    "t_int_k",
+    "t_eq_k",
+    "l_int_erg_s",
+    "l_core_erg_s",
+    "l_radio_erg_s",
+    "t_base_k",
+    "p_base_dyn_cm2",
+    "s_base_kb",
+    "mdot_g_s",
+    "escape_regime",
+    "f_xuv_erg_cm2_s",
+    "f_bol_erg_cm2_s",
+    "r_hill_rearth",
+    "mass_lost_g",
+    "num_newton_iters",
+    "num_retries",
+    "rel_e_err",
+    "star_mass",
+    "log_L",
+    "log_R",
+    "log_Teff",
+];
+
+/// The cells of one history row, in [`HISTORY_COLUMNS`] order.
+fn history_cells(r: &HistoryRow) -> Vec<Cell> {
+    use kelvin_api::constants::{L_SUN_CGS, M_SUN_CGS, R_EARTH_CGS, R_SUN_CGS};
+    vec![
+        Cell::I(r.model_number as i64),
+        Cell::F(r.star_age),
+        Cell::F(if r.dt > 0.0 { r.dt.log10() } else { f64::NAN }),
+        Cell::I(r.num_zones as i64),
+        Cell::F(r.mass_mearth),
+        Cell::F(r.core_mass_mearth),
+        Cell::F(r.envelope_mass_mearth),
+        Cell::F(r.f_env),
+        Cell::F(r.radius_rearth),
+        Cell::F(r.boundary_radius_rearth),
+        Cell::F(r.visible_radius_rearth),
+        Cell::F(r.core_radius_rearth),
+        Cell::F(r.t_eff_k),
+        Cell::F(r.t_int_k),
+        Cell::F(r.t_eq_k),
+        Cell::F(r.l_int_erg_s),
+        Cell::F(r.l_core_erg_s),
+        Cell::F(r.l_radio_erg_s),
+        Cell::F(r.t_base_k),
+        Cell::F(r.p_base_dyn_cm2),
+        Cell::F(r.s_base_kb),
+        Cell::F(r.mdot_g_s),
+        Cell::S(r.escape_regime.as_str().into()),
+        Cell::F(r.f_xuv_erg_cm2_s),
+        Cell::F(r.f_bol_erg_cm2_s),
+        Cell::F(r.r_hill_rearth),
+        Cell::F(r.mass_lost_g),
+        Cell::I(r.num_newton_iters as i64),
+        Cell::I(r.num_retries as i64),
+        Cell::F(r.rel_e_err),
+        Cell::F(r.mass_mearth * M_EARTH_CGS / M_SUN_CGS),
+        Cell::F((r.l_int_erg_s.abs() / L_SUN_CGS).log10()),
+        Cell::F((r.radius_rearth * R_EARTH_CGS / R_SUN_CGS).log10()),
+        Cell::F(r.t_eff_k.log10()),
+    ]
+}
+
+/// Profile column names (MESA names where they overlap: `zone` 1 = surface, `logT`, `logRho`,
+/// `logP`, `mass` [M☉], `radius` [R☉], `luminosity` [L☉]).
+pub const PROFILE_COLUMNS: &[&str] = &[
+    "zone",
+    "mass",
+    "mass_mearth",
+    "dm_g",
+    "radius",
+    "radius_rearth",
+    "logP",
+    "logT",
+    "logRho",
+    "luminosity",
+    "entropy",
+    "grad",
+    "grad_ad",
+    "grad_rad",
+    "opacity",
+    "convective",
+];
+
+fn profile_table(p: &Profile, header: &[(String, Cell)]) -> Table {
+    use kelvin_api::constants::{L_SUN_CGS, M_SUN_CGS, R_EARTH_CGS, R_SUN_CGS};
+    use std::f64::consts::LN_10;
+    let n = p.zone.len();
+    let mut rows = Vec::with_capacity(n);
+    for k in 0..n {
+        let get = |v: &Vec<f64>| v.get(k).copied().unwrap_or(f64::NAN);
+        rows.push(vec![
+            Cell::I(p.zone[k] as i64),
+            Cell::F(get(&p.mass_g) / M_SUN_CGS),
+            Cell::F(get(&p.mass_g) / M_EARTH_CGS),
+            Cell::F(get(&p.dm_g)),
+            Cell::F(get(&p.radius_cm) / R_SUN_CGS),
+            Cell::F(get(&p.radius_cm) / R_EARTH_CGS),
+            Cell::F(get(&p.ln_p) / LN_10),
+            Cell::F(get(&p.ln_t) / LN_10),
+            Cell::F(get(&p.rho).log10()),
+            Cell::F(get(&p.l_erg_s) / L_SUN_CGS),
+            Cell::F(get(&p.s_kb)),
+            Cell::F(get(&p.grad)),
+            Cell::F(get(&p.grad_ad)),
+            Cell::F(get(&p.grad_rad)),
+            Cell::F(get(&p.kappa)),
+            Cell::I(i64::from(p.convective.get(k).copied().unwrap_or(false))),
+        ]);
+    }
+    let mut h = header.to_vec();
+    h.push(("model_number".into(), Cell::I(p.model_number as i64)));
+    h.push(("star_age".into(), Cell::F(p.star_age)));
+    h.push(("num_zones".into(), Cell::I(n as i64)));
+    Table {
+        header: h,
+        columns: PROFILE_COLUMNS.iter().map(|s| s.to_string()).collect(),
+        rows,
+    }
+}
+
+/// Collects history rows and profiles in memory; files are written when the run ends, so an
+/// interrupted run never leaves a partial history that could be taken for a result.
+///
+/// Profiles are taken at the initial model, at every decade of age (10⁶, 10⁷, … yr) and at
+/// the requested final age.
+struct Collector<'a> {
+    rows: Vec<HistoryRow>,
+    profiles: Vec<Profile>,
+    progress: Option<&'a dyn Fn(&HistoryRow)>,
+    /// Ages [yr] at which a profile is still due, ascending.
+    marks: Vec<f64>,
+    want: bool,
+}
+
+impl<'a> Collector<'a> {
+    fn new(max_age_yr: f64, progress: Option<&'a dyn Fn(&HistoryRow)>) -> Self {
+        let mut marks: Vec<f64> = (3..=11)
+            .map(|k| 10f64.powi(k))
+            .filter(|&a| a < max_age_yr * (1.0 - 1e-9))
+            .collect();
+        marks.push(max_age_yr * (1.0 - 1e-9));
+        Self {
+            rows: Vec::new(),
+            profiles: Vec::new(),
+            progress,
+            marks,
+            want: false,
+        }
+    }
+}
+
+impl Observer for Collector<'_> {
+    fn on_step(&mut self, row: &HistoryRow) {
+        if let Some(p) = self.progress {
+            p(row);
+        }
+        self.want = row.model_number == 0;
+        while self.marks.first().is_some_and(|&m| row.star_age >= m) {
+            self.marks.remove(0);
+            self.want = true;
+        }
+        self.rows.push(row.clone());
+    }
+    fn wants_profile(&self, _row: &HistoryRow) -> bool {
+        self.want
+    }
+    fn on_profile(&mut self, _row: &HistoryRow, profile: &Profile) {
+        self.profiles.push(profile.clone());
+    }
+}
+
+/// What a finished run reports.
+#[derive(Debug)]
+pub struct RunOutput {
+    /// The engine's summary.
+    pub summary: RunSummary,
+    /// Number of history rows written.
+    pub history_rows: usize,
+    /// Number of profiles written.
+    pub profiles: usize,
+    /// Non-finite numbers written as MESA's -1d99 sentinel (also counted in run.json).
+    pub non_finite_values: usize,
+}
+
+/// Header entries shared by history and profiles: provenance and the constants used.
+fn header(cfg: &Config, tables: &SharedTables) -> Vec<(String, Cell)> {
+    use kelvin_api::constants::*;
+    vec![
+        (
+            "version_number".into(),
+            Cell::S(format!("kelvin-{}", env!("CARGO_PKG_VERSION"))),
+        ),
+        ("eos".into(), Cell::S(tables.eos.id().into())),
+        ("opacity".into(), Cell::S(tables.opacity.id().into())),
+        ("atm".into(), Cell::S("guillot10".into())),
+        ("escape".into(), Cell::S("murray_clay09".into())),
+        ("xuv".into(), Cell::S(cfg.escape.xuv.clone())),
+        (
+            "initial_mass_mearth".into(),
+            Cell::F(cfg.planet.mass_mearth.unwrap_or(f64::NAN)),
+        ),
+        (
+            "initial_f_env".into(),
+            Cell::F(cfg.planet.f_env.unwrap_or(f64::NAN)),
+        ),
+        ("x".into(), Cell::F(tables.composition.x)),
+        ("y".into(), Cell::F(tables.composition.y)),
+        ("z".into(), Cell::F(tables.composition.z)),
+        ("msun".into(), Cell::F(M_SUN_CGS)),
+        ("rsun".into(), Cell::F(R_SUN_CGS)),
+        ("lsun".into(), Cell::F(L_SUN_CGS)),
+        ("mearth".into(), Cell::F(M_EARTH_CGS)),
+        ("rearth".into(), Cell::F(R_EARTH_CGS)),
+        ("mjup".into(), Cell::F(M_JUPITER_CGS)),
+        ("rjup".into(), Cell::F(R_JUPITER_CGS)),
+    ]
+}
+
+/// Runs one evolution and returns the summary without writing anything (for grids).
+pub fn evolve_in_memory(
+    cfg: &Config,
+    tables: &SharedTables,
+    observer: &mut dyn Observer,
+) -> Result<RunSummary, RunError> {
+    let setup = build_run(cfg, tables)?;
+    Ok(kelvin_engine::evolve(
+        &setup.spec,
+        &setup.physics,
+        &setup.controls,
+        observer,
+    )?)
+}
+
+/// Runs one evolution and writes its run directory `cfg.run.out`.
+///
+/// The configuration is validated and the physics assembled before the directory is touched:
+/// bad input writes nothing.
+pub fn evolve_to_dir(
+    cfg: &Config,
+    tables: &SharedTables,
+    progress: Option<&dyn Fn(&HistoryRow)>,
+) -> Result<RunOutput, RunError> {
+    let setup = build_run(cfg, tables)?;
+    let out = &cfg.run.out;
+    if out.join("history.data").exists() && !cfg.run.overwrite {
+        return Err(RunError::Exists(out.display().to_string()));
+    }
+    let mut col = Collector::new(cfg.run.age_gyr * 1.0e9, progress);
+    let summary = kelvin_engine::evolve(&setup.spec, &setup.physics, &setup.controls, &mut col)?;
+    write_run_dir(out, cfg, tables, &col.rows, &col.profiles, &summary)
+}
+
+fn io_err(path: &Path) -> impl Fn(std::io::Error) -> OutputError + '_ {
+    move |source| OutputError::Io {
+        path: path.to_path_buf(),
+        source,
+    }
+}
+
+fn write_run_dir(
+    out: &Path,
+    cfg: &Config,
+    tables: &SharedTables,
+    rows: &[HistoryRow],
+    profiles: &[Profile],
+    summary: &RunSummary,
+) -> Result<RunOutput, RunError> {
+    std::fs::create_dir_all(out).map_err(io_err(out))?;
+    // Remove profiles of an earlier run in the same directory.
+    if let Ok(rd) = std::fs::read_dir(out) {
+        for e in rd.flatten() {
+            let name = e.file_name().to_string_lossy().to_string();
+            if name.starts_with("profile") && name.ends_with(".data") {
+                let _ = std::fs::remove_file(e.path());
+            }
+        }
+    }
+    let mut head = header(cfg, tables);
+    head.push(("stop_reason".into(), Cell::S(summary.stop.label().into())));
+    let history = Table {
+        header: head.clone(),
+        columns: HISTORY_COLUMNS.iter().map(|s| s.to_string()).collect(),
+        rows: rows.iter().map(history_cells).collect(),
+    };
+    let (mesa, mut non_finite) = history.to_mesa_string()?;
+    write_atomic(&out.join("history.data"), &mesa)?;
+    write_atomic(&out.join("history.csv"), &history.to_csv_string()?)?;
+    let mut index = Vec::new();
+    for (i, p) in profiles.iter().enumerate() {
+        let t = profile_table(p, &head);
+        let (text, nf) = t.to_mesa_string()?;
+        non_finite += nf;
+        write_atomic(&out.join(format!("profile{}.data", i + 1)), &text)?;
+        index.push((p.model_number as i64, (i + 1) as i64));
+    }
+    write_atomic(&out.join("profiles.index"), &profiles_index(&index))?;
+    let run_json = serde_json::json!({
+        "kelvin_version": env!("CARGO_PKG_VERSION"),
+        "config": cfg,
+        "stop_reason": summary.stop.label(),
+        "stop_detail": format!("{:?}", summary.stop),
+        "steps": summary.steps,
+        "retries": summary.retries,
+        "newton_iterations": summary.newton_iterations,
+        "mass_lost_g": summary.mass_lost_g,
+        "initial_entropy_kb": summary.initial_entropy_kb,
+        "wall_time_s": summary.wall_time_s,
+        "history_rows": rows.len(),
+        "profiles": profiles.len(),
+        "non_finite_values_written_as_minus_1d99": non_finite,
+        "eos": tables.eos.id(),
+        "opacity": tables.opacity.id(),
+        "table_checksums": crate::physics::table_checksums(),
+        "final": summary.final_row,
+    });
+    let text = serde_json::to_string_pretty(&run_json)
+        .unwrap_or_else(|e| format!("{{\"error\": \"{e}\"}}"));
+    write_atomic(&out.join("run.json"), &text)?;
+    Ok(RunOutput {
+        summary: summary.clone(),
+        history_rows: rows.len(),
+        profiles: profiles.len(),
+        non_finite_values: non_finite,
+    })
+}
