@@ -153,5 +153,13 @@ pub fn run(a: &EvolveArgs) -> Result<(), Box<dyn std::error::Error>> {
         "written:       history.data, history.csv ({} rows), {} profiles, profiles.index, run.json",
         out.history_rows, out.profiles
     );
+    if let kelvin_engine::StopReason::NumericalFailure { .. } = s.stop {
+        return Err(format!(
+            "the run ended in a numerical failure (the state up to then is in {}); \
+             try smaller [controls] time-step targets",
+            cfg.run.out.display()
+        )
+        .into());
+    }
     Ok(())
 }
