@@ -65,7 +65,7 @@ pub use parse::{parse_rho_crit, parse_table, CoexistencePoint, Isotherm, RawTabl
 
 use crate::dual::D2;
 use crate::ideal::{self, IdealSpecies};
-use grid::{slopes_2d, FieldSpec, MultiGrid, Sample};
+use grid::{slopes_2d, FieldSpec, MultiGrid, Sample, LANES};
 use kelvin_api::constants::{K_BOLTZMANN_CGS, M_HELIUM_CGS, M_HYDROGEN_CGS, M_U_CGS};
 use kelvin_api::{Composition, Dpt, Eos, EosError, EosState};
 use parse::*;
@@ -119,6 +119,11 @@ const E_MIX_MIN: f64 = 1e-5;
 /// The C² ramp of [`E_MIX_MIN`] applied to electrons per nucleus `e` with its response
 /// derivatives: ẽ = e R((e − e₀)/e₀), R the quintic smoothstep.
 fn ramp_electrons(e: Dpt, ep: Dpt, et: Dpt) -> (Dpt, Dpt, Dpt) {
+    if e.val <= E_MIX_MIN {
+        // R = R' = R'' = 0: no electrons are counted (the mixing entropy skips components
+        // without a positive number).
+        return (Dpt::default(), Dpt::default(), Dpt::default());
+    }
     let (r, dr, ddr) = smootherstep(e.val, E_MIX_MIN, E_MIX_MIN);
     if r == 1.0 {
         return (e, ep, et);
@@ -207,29 +212,6 @@ pub enum HydrogenTable {
     Phase2,
 }
 
-// Field indices of the per-species grid.
-const F_LRHO: usize = 0;
-const F_LS: usize = 1;
-const F_LU: usize = 2;
-const F_DRT: usize = 3;
-const F_DRP: usize = 4;
-const F_DST: usize = 5;
-const F_DSP: usize = 6;
-const F_A: usize = 7;
-const F_E: usize = 8;
-const F_DAT: usize = 9;
-const F_DAP: usize = 10;
-const F_DET: usize = 11;
-const F_DEP: usize = 12;
-const NF: usize = 13;
-
-/// One species table on its grid (x = log10 T, y = log10 P).
-#[derive(Debug, Clone)]
-struct SpeciesTable {
-    name: &'static str,
-    grid: MultiGrid,
-}
-
 /// Particles and free electrons per nucleus from the two concentration columns.
 /// Hydrogen (concentrations per particle, electrons included, as SCvH95 define them):
 /// N/N_p = 2/(1 + X_H + 3 X_H2), N_e/N_p = (1 − X_H2 − X_H)/(1 + X_H + 3 X_H2).
@@ -244,8 +226,64 @@ fn counts(is_h: bool, x_mol: f64, x_atom: f64) -> (f64, f64) {
     }
 }
 
-impl SpeciesTable {
-    fn build(name: &'static str, raw: &RawTable, is_h: bool) -> Result<Self, EosError> {
+// Field indices of the per-species grid: the fields evaluated with their gradient first
+// (`F_LRHO..NFD`), then those needed as values only.
+const F_LRHO: usize = 0;
+const F_LS: usize = 1;
+const F_LU: usize = 2;
+const F_DST: usize = 3;
+const F_DSP: usize = 4;
+const F_A: usize = 5;
+const F_E: usize = 6;
+const F_DAT: usize = 7;
+const F_DAP: usize = 8;
+const F_DET: usize = 9;
+const F_DEP: usize = 10;
+const F_DRT: usize = 11;
+const F_DRP: usize = 12;
+/// Fields per species.
+const NF: usize = 13;
+/// Fields per species evaluated with their gradient.
+const NFD: usize = 11;
+/// Fields of the joint H + He grid (`H_TAB_I` and `HE_TAB_I` share their (log T, log P)
+/// grid): `[H gradient fields | He gradient fields | H value fields | He value fields]`.
+const NF2: usize = 2 * NF;
+/// Gradient fields of the joint grid.
+const NFD2: usize = 2 * NFD;
+/// Chunks of [`grid::LANES`] fields of a single-species grid (13 fields, padded to 16), and
+/// the chunks evaluated with their gradient (fields 0..12 ⊇ the 11 gradient fields).
+const NCH1: usize = NF.div_ceil(LANES);
+const NCHD1: usize = NFD.div_ceil(LANES);
+/// The same for the joint grid (26 fields padded to 28; gradients for fields 0..24).
+const NCH2: usize = NF2.div_ceil(LANES);
+const NCHD2: usize = NFD2.div_ceil(LANES);
+
+/// One species table on its own grid (x = log10 T, y = log10 P).
+#[derive(Debug, Clone)]
+struct SpeciesTable {
+    name: &'static str,
+    grid: MultiGrid<NCH1, NCHD1>,
+}
+
+/// `H_TAB_I` and `HE_TAB_I` on their common grid: one cell lookup and one set of basis
+/// weights serve both species. Coverage group 0 is hydrogen, 1 helium.
+#[derive(Debug, Clone)]
+struct JointTable {
+    grid: MultiGrid<NCH2, NCHD2>,
+}
+
+/// The fields of one species at the grid nodes, before the interpolant is built.
+struct SpeciesFields {
+    name: &'static str,
+    x: Vec<f64>,
+    y: Vec<f64>,
+    fields: Vec<Vec<f64>>,
+    du_dt: Vec<f64>,
+    du_dp: Vec<f64>,
+}
+
+impl SpeciesFields {
+    fn build(name: &'static str, raw: &RawTable, is_h: bool) -> Self {
         let nx = raw.isotherms.len();
         let ny = raw
             .isotherms
@@ -299,28 +337,128 @@ impl SpeciesTable {
         // node slopes, so the exact partials of ρ, s, u equal the table's derivative columns at
         // the nodes (three-point slopes would smear the sharp H2-dissociation features across
         // the 0.08-dex isotherm spacing).
-        let spec: Vec<FieldSpec> = (0..NF)
-            .map(|f| FieldSpec {
-                values: &fields[f],
-                slopes: match f {
-                    F_LRHO => Some((&fields[F_DRT][..], &fields[F_DRP][..])),
-                    F_LS => Some((&fields[F_DST][..], &fields[F_DSP][..])),
-                    F_LU => Some((&du_dt[..], &du_dp[..])),
-                    _ => None,
-                },
-            })
-            .collect();
-        let grid = MultiGrid::with_slopes(x, y, &spec).map_err(|e| EosError::Table {
-            table: name.to_string(),
+        SpeciesFields {
+            name,
+            x,
+            y,
+            fields,
+            du_dt,
+            du_dp,
+        }
+    }
+
+    /// Field `f` with its node slopes: log ρ, log S and log U are Hermite-interpolated with
+    /// their tabulated derivatives as node slopes, so the exact partials of ρ, s, u equal the
+    /// table's derivative columns at the nodes (three-point slopes would smear the sharp
+    /// H2-dissociation features across the 0.08-dex isotherm spacing).
+    fn spec(&self, f: usize) -> FieldSpec<'_> {
+        let fl = &self.fields;
+        FieldSpec {
+            values: &fl[f],
+            slopes: match f {
+                F_LRHO => Some((&fl[F_DRT][..], &fl[F_DRP][..])),
+                F_LS => Some((&fl[F_DST][..], &fl[F_DSP][..])),
+                F_LU => Some((&self.du_dt[..], &self.du_dp[..])),
+                _ => None,
+            },
+        }
+    }
+
+    fn grid_error(&self, e: impl std::fmt::Display) -> EosError {
+        EosError::Table {
+            table: self.name.to_string(),
             line: 0,
             reason: format!("grid: {e}"),
-        })?;
+        }
+    }
+}
+
+impl SpeciesTable {
+    fn build(name: &'static str, raw: &RawTable, is_h: bool) -> Result<Self, EosError> {
+        let sf = SpeciesFields::build(name, raw, is_h);
+        let spec: Vec<FieldSpec> = (0..NF).map(|f| sf.spec(f)).collect();
+        let grid = MultiGrid::with_slopes(sf.x.clone(), sf.y.clone(), &spec, &[0; NF])
+            .map_err(|e| sf.grid_error(e))?;
         Ok(Self { name, grid })
     }
 
     #[inline]
-    fn sample(&self, log_t: f64, log_p: f64) -> Option<Sample<NF>> {
-        self.grid.eval::<NF>(log_t, log_p)
+    fn sample(&self, log_t: f64, log_p: f64) -> Option<Sample<NCH1, NCHD1>> {
+        let mut q = Sample::default();
+        (self.grid.eval(log_t, log_p, &mut q)? == 1).then_some(q)
+    }
+}
+
+/// Index in the joint grid of field `f` of species `s` (0 = H, 1 = He).
+const fn joint_index(s: usize, f: usize) -> usize {
+    if f < NFD {
+        s * NFD + f
+    } else {
+        NFD2 + s * (NF - NFD) + (f - NFD)
+    }
+}
+
+impl JointTable {
+    fn build(h: &RawTable, he: &RawTable) -> Result<Self, EosError> {
+        let h = SpeciesFields::build(H_I_NAME, h, true);
+        let he = SpeciesFields::build(HE_NAME, he, false);
+        if h.x != he.x || h.y != he.y {
+            return Err(he.grid_error(format!(
+                "the (log T, log P) grid differs from that of {}",
+                h.name
+            )));
+        }
+        let mut spec = Vec::with_capacity(NF2);
+        let mut group = [0u8; NF2];
+        for (k, gk) in group.iter_mut().enumerate() {
+            // The inverse of `joint_index`.
+            let (s, f) = if k < NFD2 {
+                (k / NFD, k % NFD)
+            } else {
+                ((k - NFD2) / (NF - NFD), NFD + (k - NFD2) % (NF - NFD))
+            };
+            spec.push(if s == 0 { h.spec(f) } else { he.spec(f) });
+            *gk = s as u8;
+        }
+        let grid = MultiGrid::with_slopes(h.x.clone(), h.y.clone(), &spec, &group)
+            .map_err(|e| h.grid_error(e))?;
+        Ok(Self { grid })
+    }
+}
+
+/// Read access to one species' fields inside a (single or joint) grid sample.
+#[derive(Clone, Copy)]
+struct View<'a, const NCH: usize, const NCHD: usize> {
+    q: &'a Sample<NCH, NCHD>,
+    /// Species index (0 in a single-species sample).
+    s: usize,
+}
+
+impl<const NCH: usize, const NCHD: usize> View<'_, NCH, NCHD> {
+    /// (chunk, lane) of field `f`.
+    #[inline(always)]
+    fn index(&self, f: usize) -> (usize, usize) {
+        let k = if NCH == NCH1 {
+            f
+        } else {
+            joint_index(self.s, f)
+        };
+        (k / LANES, k % LANES)
+    }
+    #[inline(always)]
+    fn f(&self, f: usize) -> f64 {
+        let (c, l) = self.index(f);
+        self.q.f[c][l]
+    }
+    #[inline(always)]
+    fn fx(&self, f: usize) -> f64 {
+        let (c, l) = self.index(f);
+        self.q.fx[c][l]
+    }
+    #[inline(always)]
+    fn fy(&self, f: usize) -> f64 {
+        let (c, l) = self.index(f);
+        self.q.fy[c][l]
     }
 }
 
@@ -355,28 +493,28 @@ const fn dpt(val: f64, d_ln_p: f64, d_ln_t: f64) -> Dpt {
 
 impl Sp {
     /// From a table sample (derivatives per log10 on both axes).
-    fn from_table(q: &Sample<NF>) -> Self {
-        let (f, fx, fy) = (&q.f, &q.fx, &q.fy);
+    #[inline]
+    fn from_table<const NCH: usize, const NCHD: usize>(q: View<'_, NCH, NCHD>) -> Self {
         let l = 1.0 / LN_10;
-        let sv = (f[F_LS] * LN_10).exp();
-        let uv = (f[F_LU] * LN_10).exp();
-        let s = dpt(sv, sv * fy[F_LS], sv * fx[F_LS]);
+        let sv = (q.f(F_LS) * LN_10).exp();
+        let uv = (q.f(F_LU) * LN_10).exp();
+        let s = dpt(sv, sv * q.fy(F_LS), sv * q.fx(F_LS));
         let resp = |c: usize| {
             dpt(
-                sv * f[c],
-                s.d_ln_p * f[c] + sv * fy[c] * l,
-                s.d_ln_t * f[c] + sv * fx[c] * l,
+                sv * q.f(c),
+                s.d_ln_p * q.f(c) + sv * q.fy(c) * l,
+                s.d_ln_t * q.f(c) + sv * q.fx(c) * l,
             )
         };
-        let lin = |c: usize| dpt(f[c] * l, fy[c] * l * l, fx[c] * l * l);
+        let lin = |c: usize| dpt(q.f(c) * l, q.fy(c) * l * l, q.fx(c) * l * l);
         Self {
-            ln_rho: dpt(f[F_LRHO] * LN_10, fy[F_LRHO], fx[F_LRHO]),
+            ln_rho: dpt(q.f(F_LRHO) * LN_10, q.fy(F_LRHO), q.fx(F_LRHO)),
             s,
-            u: dpt(uv, uv * fy[F_LU], uv * fx[F_LU]),
-            a: dpt(f[F_A], fy[F_A] * l, fx[F_A] * l),
-            e: dpt(f[F_E], fy[F_E] * l, fx[F_E] * l),
-            ln_rho_p_r: f[F_DRP],
-            ln_rho_t_r: f[F_DRT],
+            u: dpt(uv, uv * q.fy(F_LU), uv * q.fx(F_LU)),
+            a: dpt(q.f(F_A), q.fy(F_A) * l, q.fx(F_A) * l),
+            e: dpt(q.f(F_E), q.fy(F_E) * l, q.fx(F_E) * l),
+            ln_rho_p_r: q.f(F_DRP),
+            ln_rho_t_r: q.f(F_DRT),
             s_p_r: resp(F_DSP),
             s_t_r: resp(F_DST),
             a_p_r: lin(F_DAP),
@@ -463,10 +601,10 @@ impl Sp {
 
 /// One mixture component: mass fraction, mass per nucleus \[g\], state.
 #[derive(Debug, Clone, Copy)]
-struct Component {
+struct Component<'a> {
     mass_frac: f64,
     m_nucleus: f64,
-    sp: Sp,
+    sp: &'a Sp,
 }
 
 /// Ideal mixing function g(n) = N ln N − Σ nᵢ ln nᵢ over `n` (per gram) with its exact
@@ -489,21 +627,25 @@ fn mixing_g(n: &[Dpt], np_r: &[Dpt], nt_r: &[Dpt]) -> (Dpt, Dpt, Dpt) {
         return (Dpt::default(), Dpt::default(), Dpt::default());
     }
     let nt: f64 = keep.iter().map(|&i| n[i].val).sum();
+    let inv_nt = 1.0 / nt;
     let mut g = Dpt::default();
     let mut gp = Dpt::default();
     let mut gt = Dpt::default();
     let sum_p: f64 = keep.iter().map(|&i| n[i].d_ln_p).sum();
     let sum_t: f64 = keep.iter().map(|&i| n[i].d_ln_t).sum();
+    let (mean_p, mean_t) = (sum_p * inv_nt, sum_t * inv_nt);
     for &i in keep {
-        let gi = (nt / n[i].val).ln();
-        g.val -= n[i].val * (n[i].val / nt).ln();
+        let inv_n = 1.0 / n[i].val;
+        // gᵢ = ∂g/∂nᵢ = ln(N / nᵢ); g = Σ nᵢ gᵢ.
+        let gi = (nt * inv_n).ln();
+        g.val += n[i].val * gi;
         g.d_ln_p += gi * n[i].d_ln_p;
         g.d_ln_t += gi * n[i].d_ln_t;
         gp.val += gi * np_r[i].val;
         gt.val += gi * nt_r[i].val;
         // ∂gᵢ/∂x = Σⱼ (1/N − δᵢⱼ/nᵢ) ∂nⱼ/∂x = Σ ∂n/∂x / N − ∂nᵢ/∂x / nᵢ
-        let gi_p = sum_p / nt - n[i].d_ln_p / n[i].val;
-        let gi_t = sum_t / nt - n[i].d_ln_t / n[i].val;
+        let gi_p = mean_p - n[i].d_ln_p * inv_n;
+        let gi_t = mean_t - n[i].d_ln_t * inv_n;
         gp.d_ln_p += gi_p * np_r[i].val + gi * np_r[i].d_ln_p;
         gp.d_ln_t += gi_t * np_r[i].val + gi * np_r[i].d_ln_t;
         gt.d_ln_p += gi_p * nt_r[i].val + gi * nt_r[i].d_ln_p;
@@ -517,12 +659,13 @@ fn mixing_g(n: &[Dpt], np_r: &[Dpt], nt_r: &[Dpt]) -> (Dpt, Dpt, Dpt) {
 fn mix(comps: &[Component]) -> (Sp, f64) {
     let mut out = Sp::default();
     // Volume per gram V = Σ X_k / ρ_k; φ_k = X_k/(ρ_k V).
-    let vol: f64 = comps
-        .iter()
-        .map(|c| c.mass_frac * (-c.sp.ln_rho.val).exp())
-        .sum();
-    for c in comps {
-        let phi = c.mass_frac * (-c.sp.ln_rho.val).exp() / vol;
+    let mut x_over_rho = [0.0; 3];
+    for (v, c) in x_over_rho.iter_mut().zip(comps) {
+        *v = c.mass_frac * (-c.sp.ln_rho.val).exp();
+    }
+    let vol: f64 = x_over_rho.iter().take(comps.len()).sum();
+    for (c, &xr) in comps.iter().zip(&x_over_rho) {
+        let phi = xr / vol;
         out.ln_rho.d_ln_p += phi * c.sp.ln_rho.d_ln_p;
         out.ln_rho.d_ln_t += phi * c.sp.ln_rho.d_ln_t;
         out.ln_rho_p_r += phi * c.sp.ln_rho_p_r;
@@ -603,6 +746,10 @@ fn table_weight(log_p: f64, log_t: f64) -> D2 {
         ..D2::default()
     };
     let sp = in_p(smootherstep(log_p, LOG10_P_TABLE_MIN, LOG10_P_BLEND_WIDTH));
+    if sp.v == 1.0 && log_p >= LOG10_P_T_BLEND_END {
+        // S_p = S_q = 1: w = 1 exactly (its partials are not used where w = 1).
+        return D2::constant(1.0);
+    }
     let sq = in_p(smootherstep(
         log_p,
         LOG10_P_T_BLEND_END - LOG10_P_T_BLEND_TAPER,
@@ -623,14 +770,19 @@ fn table_weight(log_p: f64, log_t: f64) -> D2 {
 /// The embedded tables, parsed once.
 #[derive(Debug)]
 struct Tables {
-    h_i: SpeciesTable,
-    he: SpeciesTable,
+    /// `H_TAB_I` and `HE_TAB_I`.
+    h_he: JointTable,
     h_p1: SpeciesTable,
     h_p2: SpeciesTable,
     coexistence: Vec<CoexistencePoint>,
     s_offset_h: f64,
     s_offset_he: f64,
 }
+
+/// Name of the interpolated hydrogen table.
+const H_I_NAME: &str = "H_TAB_I.A";
+/// Name of the helium table.
+const HE_NAME: &str = "HE_TAB_I.A";
 
 /// The embedded files: (name, text).
 const FILES: [(&str, &str); 6] = [
@@ -677,18 +829,19 @@ pub fn verify_checksums(sums: &str, files: &[(&str, &str)]) -> Result<(), EosErr
 impl Tables {
     fn load() -> Result<Self, EosError> {
         verify_checksums(SHA256SUMS, &FILES)?;
-        let h_i = SpeciesTable::build("H_TAB_I.A", &parse_table("H_TAB_I.A", FILES[0].1)?, true)?;
-        let he = SpeciesTable::build("HE_TAB_I.A", &parse_table("HE_TAB_I.A", FILES[1].1)?, false)?;
+        let h_he = JointTable::build(
+            &parse_table(H_I_NAME, FILES[0].1)?,
+            &parse_table(HE_NAME, FILES[1].1)?,
+        )?;
         let h_p1 =
             SpeciesTable::build("H_TAB_P1.A", &parse_table("H_TAB_P1.A", FILES[2].1)?, true)?;
         let h_p2 =
             SpeciesTable::build("H_TAB_P2.A", &parse_table("H_TAB_P2.A", FILES[3].1)?, true)?;
         let coexistence = parse_rho_crit("RHO_CRIT", FILES[4].1)?;
-        let s_offset_h = s_offset(&h_i, ideal::hydrogen)?;
-        let s_offset_he = s_offset(&he, ideal::helium)?;
+        let s_offset_h = s_offset(&h_he, 0, ideal::hydrogen)?;
+        let s_offset_he = s_offset(&h_he, 1, ideal::helium)?;
         Ok(Self {
-            h_i,
-            he,
+            h_he,
             h_p1,
             h_p2,
             coexistence,
@@ -698,19 +851,25 @@ impl Tables {
     }
 }
 
-/// Table entropy minus ideal entropy at (log P, log T) = (4.0, [`LOG10_T_S_MATCH`]).
+/// Table entropy minus ideal entropy at (log P, log T) = (4.0, [`LOG10_T_S_MATCH`]), for
+/// species `sp` (0 = H, 1 = He) of the joint table.
 fn s_offset(
-    table: &SpeciesTable,
+    table: &JointTable,
+    sp: usize,
     ideal_fn: impl Fn(f64, f64) -> IdealSpecies,
 ) -> Result<f64, EosError> {
     let (lp, lt) = (LOG10_P_TABLE_MIN, LOG10_T_S_MATCH);
-    let q = table.sample(lt, lp).ok_or_else(|| EosError::Table {
-        table: table.name.to_string(),
-        line: 0,
-        reason: format!("no entry at log P = {lp}, log T = {lt} for the entropy match"),
-    })?;
+    let mut q = Sample::default();
+    let mask = table.grid.eval(lt, lp, &mut q).unwrap_or(0);
+    if mask & (1 << sp) == 0 {
+        return Err(EosError::Table {
+            table: [H_I_NAME, HE_NAME][sp].to_string(),
+            line: 0,
+            reason: format!("no entry at log P = {lp}, log T = {lt} for the entropy match"),
+        });
+    }
     let ide = ideal_fn(lp * LN_10, lt * LN_10);
-    Ok(10f64.powf(q.f[F_LS]) - ide.s.v)
+    Ok(10f64.powf(View { q: &q, s: sp }.f(F_LS)) - ide.s.v)
 }
 
 /// The SCvH95 EOS with its ideal-gas extension. Immutable, `Send + Sync`; cloning shares the
@@ -723,7 +882,7 @@ pub struct Scvh95 {
 
 impl Scvh95 {
     /// Verifies the embedded tables' checksums, parses them and builds the interpolants
-    /// (a few milliseconds). Default options.
+    /// (≈ 20 ms in a release build; ≈ 13 MB of interpolation coefficients). Default options.
     pub fn new() -> Result<Self, EosError> {
         Self::with_options(Scvh95Options::default())
     }
@@ -783,14 +942,6 @@ impl Scvh95 {
             }
         }
         HydrogenTable::Interpolated
-    }
-
-    fn h_species_table(&self, log10_t: f64, log10_p: f64) -> &SpeciesTable {
-        match self.hydrogen_table(log10_t, log10_p) {
-            HydrogenTable::Interpolated => &self.tables.h_i,
-            HydrogenTable::Phase1 => &self.tables.h_p1,
-            HydrogenTable::Phase2 => &self.tables.h_p2,
-        }
     }
 
     /// [`Eos::eval_rho_t`] with ρ \[g cm⁻³\] and T \[K\] given linearly; rejects ρ ≤ 0, T ≤ 0 and
@@ -868,30 +1019,57 @@ impl Scvh95 {
                 ));
             }
         }
-        let table_sample = |t: &SpeciesTable| {
-            t.sample(log_t, log_p).ok_or_else(|| {
-                self.out_of_domain(
-                    log_p,
-                    log_t,
-                    y_he,
-                    format!(
-                        "outside table {} (above the isotherm's maximum pressure, or outside \
-                         its range)",
-                        t.name
-                    ),
-                )
-            })
+        let outside = |name: &str| {
+            self.out_of_domain(
+                log_p,
+                log_t,
+                y_he,
+                format!(
+                    "outside table {name} (above the isotherm's maximum pressure, or outside \
+                     its range)"
+                ),
+            )
         };
         let mut h = Sp::default();
         let mut he = Sp::default();
         let need_h = comp.x > 0.0;
         let need_he = y_he > 0.0;
         if use_table {
+            let h_table = if need_h {
+                self.hydrogen_table(log_t, log_p)
+            } else {
+                HydrogenTable::Interpolated
+            };
+            let mut q = Sample::default();
+            let mut mask = 0;
+            if need_he || h_table == HydrogenTable::Interpolated {
+                mask = self
+                    .tables
+                    .h_he
+                    .grid
+                    .eval(log_t, log_p, &mut q)
+                    .unwrap_or(0);
+            }
             if need_h {
-                h = Sp::from_table(&table_sample(self.h_species_table(log_t, log_p))?);
+                let single = match h_table {
+                    HydrogenTable::Interpolated => None,
+                    HydrogenTable::Phase1 => Some(&self.tables.h_p1),
+                    HydrogenTable::Phase2 => Some(&self.tables.h_p2),
+                };
+                h = match single {
+                    None if mask & 1 != 0 => Sp::from_table(View { q: &q, s: 0 }),
+                    None => return Err(outside(H_I_NAME)),
+                    Some(t) => {
+                        let qh = t.sample(log_t, log_p).ok_or_else(|| outside(t.name))?;
+                        Sp::from_table(View { q: &qh, s: 0 })
+                    }
+                };
             }
             if need_he {
-                he = Sp::from_table(&table_sample(&self.tables.he)?);
+                if mask & 2 == 0 {
+                    return Err(outside(HE_NAME));
+                }
+                he = Sp::from_table(View { q: &q, s: 1 });
             }
         }
         if use_ideal {
@@ -912,17 +1090,18 @@ impl Scvh95 {
                 };
             }
         }
+        let z_state;
         let mut comps = [Component {
             mass_frac: 0.0,
             m_nucleus: 1.0,
-            sp: Sp::default(),
+            sp: &h,
         }; 3];
         let mut nc = 0;
         if need_h {
             comps[nc] = Component {
                 mass_frac: comp.x,
                 m_nucleus: M_HYDROGEN_CGS,
-                sp: h,
+                sp: &h,
             };
             nc += 1;
         }
@@ -930,16 +1109,17 @@ impl Scvh95 {
             comps[nc] = Component {
                 mass_frac: y_he,
                 m_nucleus: M_HELIUM_CGS,
-                sp: he,
+                sp: &he,
             };
             nc += 1;
         }
         if let MetalTreatment::AdditiveVolume { mu_z, rho0_cgs } = self.opts.metals {
             if z_sep > 0.0 {
+                z_state = Sp::from_ideal(&ideal::noble_abel(ln_p, ln_t, mu_z, rho0_cgs), 0.0);
                 comps[nc] = Component {
                     mass_frac: z_sep,
                     m_nucleus: mu_z * M_U_CGS,
-                    sp: Sp::from_ideal(&ideal::noble_abel(ln_p, ln_t, mu_z, rho0_cgs), 0.0),
+                    sp: &z_state,
                 };
                 nc += 1;
             }
@@ -977,17 +1157,19 @@ fn check_composition(c: &Composition) -> Result<(), EosError> {
 /// Response functions from the mixture's derivatives (module docs give the relations).
 fn finish(m: &Sp, particles_per_gram: f64, ln_p: f64, ln_t: f64, frac_table: f64) -> EosState {
     let chi_rho = 1.0 / m.ln_rho_p_r;
-    let chi_t = -m.ln_rho_t_r / m.ln_rho_p_r;
+    let chi_t = -m.ln_rho_t_r * chi_rho;
     let (sp, st) = (m.s_p_r, m.s_t_r);
-    let grad = -sp.val / st.val;
+    let inv_st = 1.0 / st.val;
+    let grad = -sp.val * inv_st;
+    let inv_st2 = inv_st * inv_st;
     let grad_ad = dpt(
         grad,
-        -(sp.d_ln_p * st.val - sp.val * st.d_ln_p) / (st.val * st.val),
-        -(sp.d_ln_t * st.val - sp.val * st.d_ln_t) / (st.val * st.val),
+        -(sp.d_ln_p * st.val - sp.val * st.d_ln_p) * inv_st2,
+        -(sp.d_ln_t * st.val - sp.val * st.d_ln_t) * inv_st2,
     );
     let cp = st.val;
     let p_over_rho_t = (ln_p - m.ln_rho.val - ln_t).exp();
-    let cv = cp - p_over_rho_t * chi_t * chi_t / chi_rho;
+    let cv = cp - p_over_rho_t * chi_t * chi_t * m.ln_rho_p_r;
     let gamma1 = chi_rho / (1.0 - chi_t * grad);
     EosState {
         ln_p,

@@ -2,10 +2,16 @@
 //!
 //! Same scheme as [`kelvin_api::math::Grid2`] (three-point node slopes, one-sided at edges and
 //! next to missing entries, cross-derivatives from the same formula, tensor-product cubic
-//! Hermite: C¹), but all fields of one table share a single cell lookup and one set of basis
-//! weights. One SCvH evaluation needs 13 fields per species; thirteen separate `Grid2` calls
-//! would repeat the lookup and the basis 13 times. The equality with `Grid2` is checked in a
-//! unit test below. (`kelvin_api` keeps its node-slope routine private, so it is repeated here.)
+//! Hermite: C¹), but all fields of one table (or of several tables on one grid) share a single
+//! cell lookup and one set of weights. One SCvH evaluation needs 13 fields per species.
+//!
+//! For speed the Hermite data are converted once, at build time, to the power form of the
+//! bicubic on each cell (16 coefficients per field and cell, stored fields-innermost in
+//! chunks of four), so an evaluation is a sweep of fused multiply-adds over one contiguous
+//! block, run with AVX2 + FMA where the CPU has them. This stores each node's data in the
+//! four cells around it (≈ 13 MB for the SCvH tables instead of ≈ 3 MB). The equality with
+//! `Grid2` (and the exact reproduction of Hermite data) is checked in unit tests below.
+//! (`kelvin_api` keeps its node-slope routine private, so it is repeated here.)
 
 use kelvin_api::math::{Axis, InterpError};
 
@@ -63,31 +69,65 @@ pub(crate) struct FieldSpec<'a> {
     pub slopes: Option<(&'a [f64], &'a [f64])>,
 }
 
-/// K fields on one rectilinear grid, C¹ bicubic Hermite; NaN marks missing entries.
+/// Fields are stored and evaluated in chunks of this many (one 256-bit vector of `f64`).
+pub(crate) const LANES: usize = 4;
+
+/// One chunk of [`LANES`] fields of one cell: the 16 coefficients `[m·4 + n]` of
+/// Σ a_mn t_x^m t_y^n, each for the chunk's fields side by side.
+type Chunk = [[f64; LANES]; 16];
+
+/// `4·NCH` fields on one rectilinear grid, C¹ bicubic Hermite; NaN marks missing entries.
+/// The first `4·NCHD` fields are evaluated with their gradient, the others as values only.
+/// Fields may be split into groups (e.g. the species of tables sharing one grid), each with
+/// its own coverage.
+///
+/// Storage: per cell, the bicubic in power form on the unit cell,
+/// f(t_x, t_y) = Σ_{m,n=0..3} a_mn t_x^m t_y^n with t = (x − x_i)/h, its 16 coefficients
+/// formed once at build time from the Hermite node data (values, slopes, cross-derivatives)
+/// and laid out fields-innermost, so an evaluation is 16 (value) + 2 × 12 (gradient)
+/// fused multiply-adds per field over one contiguous block. The interpolant is exactly the
+/// Hermite one of [`kelvin_api::math::Grid2`] (same node slopes), up to rounding.
 #[derive(Debug, Clone)]
-pub(crate) struct MultiGrid {
+pub(crate) struct MultiGrid<const NCH: usize, const NCHD: usize> {
     ax: Axis,
     ay: Axis,
-    k: usize,
-    /// Per node, per field: [f, ∂f/∂x, ∂f/∂y, ∂²f/∂x∂y]; index ((i·ny + j)·k + field)·4.
-    node: Vec<f64>,
-    /// Per cell (i·(ny−1) + j): all four corners present in every field.
-    cell_ok: Vec<bool>,
+    /// Per cell (i·(ny−1) + j): bit g set when all four corners of every field of group g
+    /// are present.
+    cell_ok: Vec<u8>,
+    /// Per cell: index of its first chunk in `coef` (meaningful where `cell_ok` ≠ 0).
+    cell_block: Vec<u32>,
+    /// The chunks of the cells with some coverage, `NCH` consecutive ones per cell.
+    coef: Vec<Chunk>,
 }
 
-/// Values and gradients of all fields at one point.
+/// Values of all fields and gradients of the first `4·NCHD` fields at one point; field `k`
+/// is `[k / 4][k % 4]`.
 #[derive(Debug, Clone, Copy)]
-pub(crate) struct Sample<const K: usize> {
+pub(crate) struct Sample<const NCH: usize, const NCHD: usize> {
     /// Values.
-    pub f: [f64; K],
+    pub f: [[f64; LANES]; NCH],
     /// ∂/∂x.
-    pub fx: [f64; K],
+    pub fx: [[f64; LANES]; NCHD],
     /// ∂/∂y.
-    pub fy: [f64; K],
+    pub fy: [[f64; LANES]; NCHD],
 }
 
-impl MultiGrid {
-    /// Builds from `fields[k][i * ny + j]`, node slopes from the three-point formula.
+impl<const NCH: usize, const NCHD: usize> Default for Sample<NCH, NCHD> {
+    fn default() -> Self {
+        Self {
+            f: [[0.0; LANES]; NCH],
+            fx: [[0.0; LANES]; NCHD],
+            fy: [[0.0; LANES]; NCHD],
+        }
+    }
+}
+
+impl<const NCH: usize, const NCHD: usize> MultiGrid<NCH, NCHD> {
+    /// Number of fields.
+    const K: usize = NCH * LANES;
+
+    /// Builds from `fields[k][i * ny + j]`, node slopes from the three-point formula, one
+    /// group; fields beyond `fields.len()` (padding) are zero.
     #[cfg(test)]
     pub(crate) fn new(x: Vec<f64>, y: Vec<f64>, fields: &[Vec<f64>]) -> Result<Self, InterpError> {
         let spec: Vec<FieldSpec> = fields
@@ -97,19 +137,28 @@ impl MultiGrid {
                 slopes: None,
             })
             .collect();
-        Self::with_slopes(x, y, &spec)
+        Self::with_slopes(x, y, &spec, &vec![0; fields.len()])
     }
 
     /// Builds from field values and, where known, their node slopes (∂/∂x, ∂/∂y): a field
     /// with tabulated derivatives is then interpolated in the Hermite sense with those
     /// derivatives; its cross-derivative is the average of ∂/∂y of the x-slopes and ∂/∂x of
-    /// the y-slopes by the three-point formula.
+    /// the y-slopes by the three-point formula. `group[k]` (< 8) is the coverage group of
+    /// field k. Fewer than `4·NCH` fields may be given: the rest are zero padding.
     pub(crate) fn with_slopes(
         x: Vec<f64>,
         y: Vec<f64>,
         fields: &[FieldSpec<'_>],
+        group: &[u8],
     ) -> Result<Self, InterpError> {
         let (nx, ny) = (x.len(), y.len());
+        let nf = fields.len();
+        if nf > Self::K || group.len() != nf || NCHD > NCH || group.iter().any(|&g| g >= 8) {
+            return Err(InterpError::Shape {
+                expected: Self::K,
+                got: nf,
+            });
+        }
         for f in fields {
             let lens = [
                 Some(f.values.len()),
@@ -125,9 +174,10 @@ impl MultiGrid {
         }
         let ax = Axis::new(x)?;
         let ay = Axis::new(y)?;
-        let k = fields.len();
-        let mut node = vec![f64::NAN; nx * ny * k * 4];
-        for (fi, spec) in fields.iter().enumerate() {
+        // Hermite node data per field: [f, ∂f/∂x, ∂f/∂y, ∂²f/∂x∂y] at node n, index n·4 + c.
+        let mut node = vec![[0.0; 4]; 0];
+        let mut nodes = Vec::with_capacity(nf);
+        for spec in fields {
             let vals = spec.values;
             let (fx, fy, fxy) = match spec.slopes {
                 None => {
@@ -152,6 +202,7 @@ impl MultiGrid {
                     (gx.to_vec(), gy.to_vec(), fxy)
                 }
             };
+            node.clear();
             for n in 0..nx * ny {
                 let v = vals[n];
                 // As Grid2: an existing node whose cross-derivative cannot be formed gets 0.
@@ -160,14 +211,16 @@ impl MultiGrid {
                 } else {
                     0.0
                 };
-                let b = (n * k + fi) * 4;
-                node[b] = v;
-                node[b + 1] = fx[n];
-                node[b + 2] = fy[n];
-                node[b + 3] = c;
+                node.push([v, fx[n], fy[n], c]);
             }
+            nodes.push(node.clone());
         }
-        let mut cell_ok = vec![false; (nx - 1) * (ny - 1)];
+        let used = group.iter().fold(0u8, |m, &g| m | (1 << g));
+        let xs = ax.points();
+        let ys = ay.points();
+        let mut cell_ok = vec![0u8; (nx - 1) * (ny - 1)];
+        let mut cell_block = vec![u32::MAX; (nx - 1) * (ny - 1)];
+        let mut coef = Vec::new();
         for i in 0..nx - 1 {
             for j in 0..ny - 1 {
                 let corners = [
@@ -176,112 +229,196 @@ impl MultiGrid {
                     (i + 1) * ny + j,
                     (i + 1) * ny + j + 1,
                 ];
-                cell_ok[i * (ny - 1) + j] = corners.iter().all(|&n| {
-                    node[n * k * 4..(n + 1) * k * 4]
+                let mut bad = 0u8;
+                for (fi, nd) in nodes.iter().enumerate() {
+                    if corners
                         .iter()
-                        .all(|v| v.is_finite())
-                });
+                        .any(|&n| nd[n].iter().any(|v| !v.is_finite()))
+                    {
+                        bad |= 1 << group[fi];
+                    }
+                }
+                let cell = i * (ny - 1) + j;
+                cell_ok[cell] = used & !bad;
+                if cell_ok[cell] == 0 {
+                    continue;
+                }
+                cell_block[cell] = u32::try_from(coef.len()).map_err(|_| InterpError::Shape {
+                    expected: u32::MAX as usize,
+                    got: coef.len(),
+                })?;
+                let (hx, hy) = (xs[i + 1] - xs[i], ys[j + 1] - ys[j]);
+                let mut block = vec![[[0.0; LANES]; 16]; NCH];
+                for (fi, nd) in nodes.iter().enumerate() {
+                    let a = power_coefficients(&corners.map(|n| nd[n]), hx, hy);
+                    for (k, &v) in a.iter().enumerate() {
+                        block[fi / LANES][k][fi % LANES] = v;
+                    }
+                }
+                coef.extend_from_slice(&block);
             }
         }
         Ok(Self {
             ax,
             ay,
-            k,
-            node,
             cell_ok,
+            cell_block,
+            coef,
         })
     }
 
-    /// All K fields at (x, y), or `None` outside the grid or in a cell with a missing corner.
-    /// `K` must equal the number of fields the grid was built with.
+    /// All fields at (x, y) into `out`; returns the groups (bit mask) whose cell is complete,
+    /// or `None` outside the grid. Fields of groups not in the mask are left unspecified.
     #[inline]
-    pub(crate) fn eval<const K: usize>(&self, x: f64, y: f64) -> Option<Sample<K>> {
-        if K != self.k {
-            return None;
-        }
+    pub(crate) fn eval(&self, x: f64, y: f64, out: &mut Sample<NCH, NCHD>) -> Option<u8> {
         let (i, tx) = self.ax.locate(x)?;
         let (j, ty) = self.ay.locate(y)?;
         let ny = self.ay.len();
-        if !self.cell_ok[i * (ny - 1) + j] {
-            return None;
+        let cell = i * (ny - 1) + j;
+        let ok = *self.cell_ok.get(cell)?;
+        if ok == 0 {
+            return Some(0);
         }
+        let b = *self.cell_block.get(cell)? as usize;
+        let chunks: &[Chunk; NCH] = self.coef.get(b..b + NCH)?.try_into().ok()?;
         let xs = self.ax.points();
         let ys = self.ay.points();
         let hx = xs[i + 1] - xs[i];
         let hy = ys[j + 1] - ys[j];
-        let (bx, dbx) = basis(tx, hx);
-        let (by, dby) = basis(ty, hy);
-        // Weights for the 16 node numbers [corner a (x) b (y)][f, fx, fy, fxy].
-        let mut wv = [0.0; 16];
-        let mut wx = [0.0; 16];
-        let mut wy = [0.0; 16];
-        for a in 0..2 {
-            for b in 0..2 {
-                let c = (a * 2 + b) * 4;
-                // f: value basis in x and y; fx: slope basis in x; fy: slope basis in y.
-                let (vx, sx) = (bx[a], bx[2 + a]);
-                let (vy, sy) = (by[b], by[2 + b]);
-                let (dvx, dsx) = (dbx[a], dbx[2 + a]);
-                let (dvy, dsy) = (dby[b], dby[2 + b]);
-                wv[c] = vx * vy;
-                wv[c + 1] = sx * vy;
-                wv[c + 2] = vx * sy;
-                wv[c + 3] = sx * sy;
-                wx[c] = dvx * vy;
-                wx[c + 1] = dsx * vy;
-                wx[c + 2] = dvx * sy;
-                wx[c + 3] = dsx * sy;
-                wy[c] = vx * dvy;
-                wy[c + 1] = sx * dvy;
-                wy[c + 2] = vx * dsy;
-                wy[c + 3] = sx * dsy;
-            }
-        }
-        let base = |a: usize, b: usize| ((i + a) * ny + j + b) * K * 4;
-        let corners = [base(0, 0), base(0, 1), base(1, 0), base(1, 1)];
-        let mut out = Sample {
-            f: [0.0; K],
-            fx: [0.0; K],
-            fy: [0.0; K],
-        };
-        for fi in 0..K {
-            let (mut f, mut fx, mut fy) = (0.0, 0.0, 0.0);
-            for (ci, &cb) in corners.iter().enumerate() {
-                let nd = &self.node[cb + fi * 4..cb + fi * 4 + 4];
-                for (c, &v) in nd.iter().enumerate() {
-                    let w = ci * 4 + c;
-                    f += wv[w] * v;
-                    fx += wx[w] * v;
-                    fy += wy[w] * v;
-                }
-            }
-            out.f[fi] = f;
-            out.fx[fi] = fx;
-            out.fy[fi] = fy;
-        }
-        Some(out)
+        let w = weights(tx, 1.0 / hx, ty, 1.0 / hy);
+        accumulate(&w, chunks, out);
+        Some(ok)
     }
 }
 
-/// Cubic Hermite basis on a cell of width `h` at `t` ∈ [0, 1]: values
-/// `[h00, h01, h·h10, h·h11]` (weights of f0, f1, m0, m1) and their x-derivatives.
+/// Power-form coefficients `[c0, c1, c2, c3]` in t ∈ [0, 1] of the cubic Hermite
+/// interpolant with end values `f0`, `f1` and end slopes (per unit t) `p0`, `p1`:
+/// c = [f0, p0, 3Δ − 2p0 − p1, −2Δ + p0 + p1] with Δ = f1 − f0 (formed first, so nearby end
+/// values lose nothing to cancellation).
 #[inline]
-fn basis(t: f64, h: f64) -> ([f64; 4], [f64; 4]) {
-    let t2 = t * t;
-    let t3 = t2 * t;
-    let v = [
-        2.0 * t3 - 3.0 * t2 + 1.0,
-        -2.0 * t3 + 3.0 * t2,
-        h * (t3 - 2.0 * t2 + t),
-        h * (t3 - t2),
-    ];
-    let d = [
-        (6.0 * t2 - 6.0 * t) / h,
-        (-6.0 * t2 + 6.0 * t) / h,
-        3.0 * t2 - 4.0 * t + 1.0,
-        3.0 * t2 - 2.0 * t,
-    ];
-    (v, d)
+fn hermite_power(f0: f64, f1: f64, p0: f64, p1: f64) -> [f64; 4] {
+    let d = f1 - f0;
+    [f0, p0, 3.0 * d - 2.0 * p0 - p1, -2.0 * d + p0 + p1]
+}
+
+/// Power-form coefficients `a[m·4 + n]` of the bicubic Hermite interpolant on the unit cell
+/// from the node data `[f, ∂f/∂x, ∂f/∂y, ∂²f/∂x∂y]` at the corners (0,0), (0,1), (1,0), (1,1)
+/// of a cell of widths `hx`, `hy` (tensor product of [`hermite_power`]: first along y for
+/// f and ∂f/∂x at each x-end, then along x for each power of t_y).
+fn power_coefficients(corner: &[[f64; 4]; 4], hx: f64, hy: f64) -> [f64; 16] {
+    // Along y at x-end a: coefficients of f and of ∂f/∂x (the latter scaled by hx).
+    let along_y = |a: usize| {
+        let (lo, hi) = (&corner[2 * a], &corner[2 * a + 1]);
+        let f = hermite_power(lo[0], hi[0], hy * lo[2], hy * hi[2]);
+        let fx = hermite_power(hx * lo[1], hx * hi[1], hx * hy * lo[3], hx * hy * hi[3]);
+        (f, fx)
+    };
+    let (f0, fx0) = along_y(0);
+    let (f1, fx1) = along_y(1);
+    let mut a = [0.0; 16];
+    for n in 0..4 {
+        let c = hermite_power(f0[n], f1[n], fx0[n], fx1[n]);
+        for m in 0..4 {
+            a[m * 4 + n] = c[m];
+        }
+    }
+    a
+}
+
+/// Weights of the 16 coefficients `a_mn` (index m·4 + n) for the value, ∂/∂x and ∂/∂y:
+/// t_x^m t_y^n, m t_x^{m−1} t_y^n / h_x and n t_x^m t_y^{n−1} / h_y.
+#[inline(always)]
+fn weights(tx: f64, inv_hx: f64, ty: f64, inv_hy: f64) -> [[f64; 16]; 3] {
+    let px = [1.0, tx, tx * tx, tx * tx * tx];
+    let py = [1.0, ty, ty * ty, ty * ty * ty];
+    let dx = [0.0, inv_hx, 2.0 * tx * inv_hx, 3.0 * tx * tx * inv_hx];
+    let dy = [0.0, inv_hy, 2.0 * ty * inv_hy, 3.0 * ty * ty * inv_hy];
+    let mut w = [[0.0; 16]; 3];
+    for m in 0..4 {
+        for n in 0..4 {
+            w[0][m * 4 + n] = px[m] * py[n];
+            w[1][m * 4 + n] = dx[m] * py[n];
+            w[2][m * 4 + n] = px[m] * dy[n];
+        }
+    }
+    w
+}
+
+/// The weighted coefficient sums of one cell, with the fastest kernel the CPU offers.
+#[inline]
+fn accumulate<const NCH: usize, const NCHD: usize>(
+    w: &[[f64; 16]; 3],
+    chunks: &[Chunk; NCH],
+    out: &mut Sample<NCH, NCHD>,
+) {
+    #[cfg(target_arch = "x86_64")]
+    {
+        if std::arch::is_x86_feature_detected!("avx2") && std::arch::is_x86_feature_detected!("fma")
+        {
+            // SAFETY: the CPU supports AVX2 and FMA (checked just above), the only
+            // requirement of a `#[target_feature(enable = "avx2,fma")]` function. The kernel
+            // is the same safe Rust code as the portable one: `mul_add` is an exactly
+            // rounded fused multiply-add on every path, so the results are bit-for-bit
+            // those of the portable kernel.
+            unsafe { accumulate_avx2_fma(w, chunks, out) };
+            return;
+        }
+    }
+    accumulate_portable(w, chunks, out);
+}
+
+/// [`accumulate_portable`] compiled for AVX2 + FMA.
+#[cfg(target_arch = "x86_64")]
+#[target_feature(enable = "avx2,fma")]
+fn accumulate_avx2_fma<const NCH: usize, const NCHD: usize>(
+    w: &[[f64; 16]; 3],
+    chunks: &[Chunk; NCH],
+    out: &mut Sample<NCH, NCHD>,
+) {
+    accumulate_portable(w, chunks, out);
+}
+
+/// Σ_k w_k a_k per field: the value for every chunk, the gradient for the first `NCHD`.
+/// Each of the three sums sweeps the coefficients once with one accumulator (a register) per
+/// chunk; terms with a zero weight (m = 0 for ∂/∂x, n = 0 for ∂/∂y) are skipped.
+#[inline(always)]
+fn accumulate_portable<const NCH: usize, const NCHD: usize>(
+    w: &[[f64; 16]; 3],
+    chunks: &[Chunk; NCH],
+    out: &mut Sample<NCH, NCHD>,
+) {
+    let [wv, wx, wy] = w;
+    let mut f = [[0.0; LANES]; NCH];
+    for (fc, ch) in f.iter_mut().zip(chunks) {
+        *fc = ch[0];
+    }
+    for (k, &wk) in wv.iter().enumerate().skip(1) {
+        sweep(wk, chunks, k, &mut f);
+    }
+    out.f = f;
+    let mut fx = [[0.0; LANES]; NCHD];
+    for (k, &wk) in wx.iter().enumerate().skip(4) {
+        sweep(wk, chunks, k, &mut fx);
+    }
+    out.fx = fx;
+    let mut fy = [[0.0; LANES]; NCHD];
+    for m in 0..4 {
+        for n in 1..4 {
+            sweep(wy[m * 4 + n], chunks, m * 4 + n, &mut fy);
+        }
+    }
+    out.fy = fy;
+}
+
+/// acc\[c\] += w · a_k of chunk c, for the first `N` chunks.
+#[inline(always)]
+fn sweep<const N: usize>(w: f64, chunks: &[Chunk], k: usize, acc: &mut [[f64; LANES]; N]) {
+    for (a, ch) in acc.iter_mut().zip(chunks) {
+        let v = &ch[k];
+        for l in 0..LANES {
+            a[l] = w.mul_add(v[l], a[l]);
+        }
+    }
 }
 
 #[cfg(test)]
@@ -306,22 +443,95 @@ mod tests {
         }
         let w: Vec<f64> = v.iter().map(|q| 2.0 * q + 1.0).collect();
         let g = Grid2::new(x.clone(), y.clone(), v.clone()).unwrap();
-        let m = MultiGrid::new(x, y, &[v, w]).unwrap();
+        let m = MultiGrid::<1, 1>::new(x, y, &[v, w]).unwrap();
         let mut n = 0;
         for a in [2.1, 2.13, 2.2, 2.3441, 2.5, 2.58] {
             for b in [4.0, 4.05, 4.33, 4.6, 4.99, 5.2, 5.55] {
                 let r = g.eval(a, b);
-                let s = m.eval::<2>(a, b);
-                assert_eq!(r.is_some(), s.is_some(), "coverage at {a} {b}");
-                if let (Some((f, fx, fy)), Some(s)) = (r, s) {
+                let mut s = Sample::<1, 1>::default();
+                let ok = m.eval(a, b, &mut s) == Some(1);
+                assert_eq!(r.is_some(), ok, "coverage at {a} {b}");
+                if let (Some((f, fx, fy)), true) = (r, ok) {
                     n += 1;
-                    assert!((f - s.f[0]).abs() < 1e-12 * f.abs().max(1.0));
-                    assert!((fx - s.fx[0]).abs() < 1e-10 * fx.abs().max(1.0));
-                    assert!((fy - s.fy[0]).abs() < 1e-10 * fy.abs().max(1.0));
-                    assert!((2.0 * f + 1.0 - s.f[1]).abs() < 1e-11 * f.abs().max(1.0));
+                    assert!((f - s.f[0][0]).abs() < 1e-12 * f.abs().max(1.0));
+                    assert!((fx - s.fx[0][0]).abs() < 1e-10 * fx.abs().max(1.0));
+                    assert!((fy - s.fy[0][0]).abs() < 1e-10 * fy.abs().max(1.0));
+                    assert!((2.0 * f + 1.0 - s.f[0][1]).abs() < 1e-11 * f.abs().max(1.0));
                 }
             }
         }
         assert!(n > 20);
+    }
+
+    /// f = p(x) + q(y) + c x y with cubic p, q is reproduced exactly when its slopes are
+    /// given (its cross-derivative c is then formed exactly too, the slopes being linear in
+    /// the other variable), on a non-uniform grid, for several chunks of fields with
+    /// value-only fields and two coverage groups; a NaN node removes only its own group's
+    /// cells.
+    #[test]
+    fn reproduces_hermite_data_exactly_in_every_chunk_and_group() {
+        let x = vec![2.0, 2.1, 2.25, 2.3, 2.5, 2.56];
+        let y = vec![4.0, 4.2, 4.3, 4.7, 4.8];
+        let poly = |k: usize, a: f64, b: f64| {
+            let c = k as f64;
+            (1.0 + c) * a * a * a - 0.5 * a * a + c * b * b * b - 2.0 * b + 0.3 * c * a * b
+        };
+        let grad = |k: usize, a: f64, b: f64| {
+            let c = k as f64;
+            (
+                3.0 * (1.0 + c) * a * a - a + 0.3 * c * b,
+                3.0 * c * b * b - 2.0 + 0.3 * c * a,
+            )
+        };
+        let nodes = || {
+            x.iter()
+                .flat_map(|&a| y.iter().map(move |&b| (a, b)))
+                .collect::<Vec<_>>()
+        };
+        let nf = 7;
+        let mut vals: Vec<Vec<f64>> = (0..nf)
+            .map(|k| nodes().iter().map(|&(a, b)| poly(k, a, b)).collect())
+            .collect();
+        let gx: Vec<Vec<f64>> = (0..nf)
+            .map(|k| nodes().iter().map(|&(a, b)| grad(k, a, b).0).collect())
+            .collect();
+        let gy: Vec<Vec<f64>> = (0..nf)
+            .map(|k| nodes().iter().map(|&(a, b)| grad(k, a, b).1).collect())
+            .collect();
+        // Field 6 (group 1) loses the node (x[5], y[4]).
+        vals[6][5 * y.len() + 4] = f64::NAN;
+        let spec: Vec<FieldSpec> = (0..nf)
+            .map(|k| FieldSpec {
+                values: &vals[k],
+                slopes: Some((&gx[k], &gy[k])),
+            })
+            .collect();
+        let group = [0, 0, 0, 0, 0, 1, 1];
+        let m = MultiGrid::<2, 1>::with_slopes(x.clone(), y.clone(), &spec, &group).unwrap();
+        let mut q = Sample::<2, 1>::default();
+        let mut n = 0;
+        for a in [2.0, 2.03, 2.17, 2.25, 2.41, 2.55, 2.56] {
+            for b in [4.0, 4.11, 4.29, 4.5, 4.75, 4.8] {
+                let mask = m.eval(a, b, &mut q).unwrap();
+                let last_cell = a > 2.5 && b > 4.7;
+                assert_eq!(mask, if last_cell { 1 } else { 3 }, "coverage at {a} {b}");
+                for k in 0..nf {
+                    if k >= 5 && last_cell {
+                        continue;
+                    }
+                    let f = q.f[k / LANES][k % LANES];
+                    assert!((f - poly(k, a, b)).abs() < 1e-12, "f{k} at {a} {b}");
+                    if k < LANES {
+                        let (gx, gy) = grad(k, a, b);
+                        assert!((q.fx[0][k] - gx).abs() < 1e-11, "fx{k} at {a} {b}");
+                        assert!((q.fy[0][k] - gy).abs() < 1e-11, "fy{k} at {a} {b}");
+                    }
+                    n += 1;
+                }
+            }
+        }
+        assert!(n > 250, "{n}");
+        assert!(m.eval(1.99, 4.1, &mut q).is_none());
+        assert!(m.eval(2.1, 4.81, &mut q).is_none());
     }
 }
