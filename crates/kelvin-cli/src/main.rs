@@ -5,6 +5,7 @@ use std::process::ExitCode;
 
 mod cmd_eos;
 mod cmd_evolve;
+mod cmd_grid;
 
 /// kelvin — evolution of planets with H/He envelopes (Henyey solver; Chen & Rogers 2016).
 #[derive(Parser)]
@@ -20,6 +21,8 @@ enum Command {
     Eos(cmd_eos::EosArgs),
     /// Evolve one planet and write its run directory (history, profiles, run.json).
     Evolve(cmd_evolve::EvolveArgs),
+    /// Run a declared grid of planets in parallel (or merge shards: `kelvin grid merge`).
+    Grid(cmd_grid::GridArgs),
     /// Print every configuration key with unit, default and meaning.
     Defaults,
 }
@@ -29,6 +32,7 @@ fn main() -> ExitCode {
     let result = match cli.command {
         Command::Eos(a) => cmd_eos::run(&a),
         Command::Evolve(a) => cmd_evolve::run(&a),
+        Command::Grid(a) => cmd_grid::run(&a),
         Command::Defaults => {
             print!("{}", kelvin::config::defaults_toml());
             Ok(())

@@ -41,7 +41,7 @@ pub const HISTORY_COLUMNS: &[&str] = &[
     "boundary_radius_rearth",
     "visible_radius_rearth",
     "core_radius_rearth",
-    "teff_k",
+    "t_eff_k",
     "t_int_k",
     "t_eq_k",
     "l_int_erg_s",
@@ -104,6 +104,19 @@ fn history_cells(r: &HistoryRow) -> Vec<Cell> {
         Cell::F((r.radius_rearth * R_EARTH_CGS / R_SUN_CGS).log10()),
         Cell::F(r.t_eff_k.log10()),
     ]
+}
+
+/// The numeric history columns of a row, by name (strings such as the regime are left out).
+pub fn history_values(r: &HistoryRow) -> Vec<(&'static str, f64)> {
+    HISTORY_COLUMNS
+        .iter()
+        .zip(history_cells(r))
+        .filter_map(|(n, c)| match c {
+            Cell::F(v) => Some((*n, v)),
+            Cell::I(i) => Some((*n, i as f64)),
+            Cell::S(_) => None,
+        })
+        .collect()
 }
 
 /// Profile column names (MESA names where they overlap: `zone` 1 = surface, `logT`, `logRho`,

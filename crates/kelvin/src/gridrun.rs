@@ -1,0 +1,134 @@
+//! Runs a declared grid ([`kelvin_grid::GridSpec`]) of kelvin evolutions: each grid point is a
+//! run configuration, evolved in memory and sampled at the requested ages.
+
+use crate::config::{sections, Config};
+use crate::physics::SharedTables;
+use crate::run::{evolve_in_memory, history_values};
+use kelvin_engine::{HistoryRow, Observer};
+use kelvin_grid::{GridSpec, RunPoint, RunResult};
+
+/// Checks that a dotted grid key (`planet.mass_mearth`) names a documented config key.
+pub fn validate_key(key: &str) -> Result<(), String> {
+    let (sec, k) = key
+        .split_once('.')
+        .ok_or_else(|| format!("`{key}` is not of the form section.key"))?;
+    let secs = sections();
+    let Some((_, fields)) = secs.iter().find(|(s, _)| *s == sec) else {
+        return Err(format!(
+            "unknown section `{sec}` (sections: {})",
+            secs.iter().map(|(s, _)| *s).collect::<Vec<_>>().join(", ")
+        ));
+    };
+    if fields.iter().any(|f| f.key == k) {
+        Ok(())
+    } else {
+        let near = crate::suggest::nearest(k, fields.iter().map(|f| f.key));
+        Err(match near {
+            Some(n) => format!("unknown key `{k}` in [{sec}] (did you mean `{n}`?)"),
+            None => format!("unknown key `{k}` in [{sec}]"),
+        })
+    }
+}
+
+/// The run configuration of a grid point.
+pub fn point_config(point: &RunPoint) -> Result<Config, String> {
+    let text = toml::to_string(&point.config).map_err(|e| e.to_string())?;
+    let cfg = Config::from_toml_str(&text, &format!("grid point {}", point.run_id))
+        .map_err(|e| e.to_string())?;
+    crate::physics::validate(&cfg).map_err(|e| e.to_string())?;
+    Ok(cfg)
+}
+
+/// Checks every point's configuration before anything runs.
+pub fn validate_spec(spec: &GridSpec) -> Result<(), kelvin_grid::GridError> {
+    spec.validate_keys(&validate_key)?;
+    spec.validate_configs(&|p| point_config(p).map(|_| ()))?;
+    let known: Vec<&str> = crate::run::HISTORY_COLUMNS.to_vec();
+    for c in &spec.sample().columns {
+        if !known.contains(&c.as_str()) {
+            return Err(kelvin_grid::GridError::BadSample {
+                origin: spec.origin().to_string(),
+                reason: format!(
+                    "unknown history column `{c}` (columns: {})",
+                    known.join(", ")
+                ),
+            });
+        }
+    }
+    Ok(())
+}
+
+/// Keeps the two rows bracketing each requested age.
+struct Sampler {
+    ages_yr: Vec<f64>,
+    prev: Option<HistoryRow>,
+    /// Per age: the row just before (or at) it and the first row after it.
+    found: Vec<Option<(HistoryRow, HistoryRow)>>,
+    last: Option<HistoryRow>,
+}
+
+impl Observer for Sampler {
+    fn on_step(&mut self, row: &HistoryRow) {
+        if let Some(prev) = &self.prev {
+            for (i, &a) in self.ages_yr.iter().enumerate() {
+                if self.found[i].is_none() && prev.star_age <= a && row.star_age >= a {
+                    self.found[i] = Some((prev.clone(), row.clone()));
+                }
+            }
+        }
+        self.prev = Some(row.clone());
+        self.last = Some(row.clone());
+    }
+}
+
+/// Linear interpolation in ln(age) between two history rows.
+fn interpolate(a: &[(&'static str, f64)], b: &[(&'static str, f64)], w: f64) -> Vec<(String, f64)> {
+    a.iter()
+        .zip(b)
+        .map(|((n, x), (_, y))| (n.to_string(), x + w * (y - x)))
+        .collect()
+}
+
+/// Evolves one grid point and samples its history.
+pub fn run_point(point: &RunPoint, tables: &SharedTables) -> Result<RunResult, String> {
+    let cfg = point_config(point)?;
+    let ages_yr: Vec<f64> = point.ages_gyr.iter().map(|a| a * 1.0e9).collect();
+    let mut s = Sampler {
+        found: vec![None; ages_yr.len()],
+        ages_yr,
+        prev: None,
+        last: None,
+    };
+    let summary = evolve_in_memory(&cfg, tables, &mut s).map_err(|e| e.to_string())?;
+    let mut samples = Vec::new();
+    for (i, age_gyr) in point.ages_gyr.iter().enumerate() {
+        let Some((r0, r1)) = &s.found[i] else {
+            continue; // not reached: the grid records the stop reason with empty values
+        };
+        let a = age_gyr * 1.0e9;
+        let w = if r1.star_age > r0.star_age && r0.star_age > 0.0 {
+            (a.ln() - r0.star_age.ln()) / (r1.star_age.ln() - r0.star_age.ln())
+        } else {
+            1.0
+        };
+        let all = interpolate(&history_values(r0), &history_values(r1), w);
+        let cols = point
+            .columns
+            .iter()
+            .map(|c| {
+                let v = all
+                    .iter()
+                    .find(|(n, _)| n == c)
+                    .map_or(f64::NAN, |(_, v)| *v);
+                (c.clone(), v)
+            })
+            .collect();
+        samples.push((*age_gyr, cols));
+    }
+    Ok(RunResult {
+        samples,
+        stop_reason: summary.stop.label().to_string(),
+        steps: summary.steps as u64,
+        wall_s: Some(summary.wall_time_s),
+    })
+}
