@@ -6,6 +6,7 @@
 #![deny(missing_docs)]
 
 pub mod config;
+pub mod experiments;
 pub mod gridrun;
 pub mod io;
 pub mod physics;
