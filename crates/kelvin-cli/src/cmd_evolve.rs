@@ -105,7 +105,7 @@ pub fn config_from(a: &EvolveArgs) -> Result<Config, Box<dyn std::error::Error>>
 /// Runs `kelvin evolve`.
 pub fn run(a: &EvolveArgs) -> Result<(), Box<dyn std::error::Error>> {
     let cfg = config_from(a)?;
-    let tables = SharedTables::load(&cfg.eos)?;
+    let tables = SharedTables::load(&cfg)?;
     let show = !a.quiet && std::io::stderr().is_terminal();
     let age_max = cfg.run.age_gyr * 1.0e9;
     let bar = if show {

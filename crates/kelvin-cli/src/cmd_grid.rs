@@ -1,7 +1,7 @@
 //! `kelvin grid`: a declared grid of runs in parallel; `kelvin grid merge`: join shards.
 
 use clap::{Args, Subcommand};
-use kelvin::config::EosConfig;
+use kelvin::config::Config;
 use kelvin::grid::{merge, parse_shard, run_grid, GridOutput, GridSpec, GridTable, RunOptions};
 use kelvin::gridrun::{point_config, run_point, validate_spec};
 use kelvin::physics::SharedTables;
@@ -70,18 +70,22 @@ pub fn run(a: &GridArgs) -> Result<(), Box<dyn std::error::Error>> {
     let spec = GridSpec::from_path(path)?;
     validate_spec(&spec)?;
     // One set of tables for every run: the EOS section must be the same for all points.
-    let eos_cfgs: Vec<EosConfig> = spec
+    let cfgs: Vec<Config> = spec
         .runs()
         .iter()
-        .map(|p| point_config(p).map(|c| c.eos))
+        .map(point_config)
         .collect::<Result<_, _>>()?;
-    let eos = eos_cfgs.first().cloned().unwrap_or_default();
-    if eos_cfgs.iter().any(|e| *e != eos) {
+    let first = cfgs.first().cloned().unwrap_or_default();
+    if cfgs
+        .iter()
+        .any(|c| c.eos != first.eos || c.kap != first.kap)
+    {
         return Err(
-            "the [eos] section must be the same for every grid point (one set of tables)".into(),
+            "the [eos] and [kap] sections must be the same for every grid point (one set of tables)"
+                .into(),
         );
     }
-    let tables = SharedTables::load(&eos)?;
+    let tables = SharedTables::load(&first)?;
     let out = GridOutput::create(&a.out)?;
     let opts = RunOptions {
         jobs: a.jobs.unwrap_or_else(|| {

@@ -375,6 +375,50 @@ impl Documented for AtmConfig {
     ];
 }
 
+/// `[kap]`: the opacity combination (MESA r7623: Freedman low-T tables blended into OPAL GS98).
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[serde(default, deny_unknown_fields)]
+pub struct KapConfig {
+    /// Lower edge of the Freedman → OPAL blend in log10 T.
+    pub blend_log10_t_lower: f64,
+    /// Upper edge of the blend in log10 T.
+    pub blend_log10_t_upper: f64,
+    /// How the [M/H] = 0 Freedman table is scaled to the envelope Z.
+    pub z_scaling: kelvin_kap::FreedmanZScaling,
+}
+
+impl Default for KapConfig {
+    fn default() -> Self {
+        let o = kelvin_kap::Cr16Options::default();
+        Self {
+            blend_log10_t_lower: o.blend_log10_t_lower,
+            blend_log10_t_upper: o.blend_log10_t_upper,
+            z_scaling: o.z_scaling,
+        }
+    }
+}
+
+impl Documented for KapConfig {
+    const SECTION: &'static str = "kap";
+    const FIELDS: &'static [FieldDoc] = &[
+        FieldDoc {
+            key: "blend_log10_t_lower",
+            unit: "log10 K",
+            doc: "lower edge of the low-T (Freedman) to OPAL blend (MESA kap_blend_logT_lower_bdy: 3.80; older MESA 4.0)",
+        },
+        FieldDoc {
+            key: "blend_log10_t_upper",
+            unit: "log10 K",
+            doc: "upper edge of the blend (MESA kap_blend_logT_upper_bdy: 3.88; older MESA 4.1)",
+        },
+        FieldDoc {
+            key: "z_scaling",
+            unit: "-",
+            doc: "Freedman table at Z != 0.02: freedman14_mesa_labels (Freedman 2014 metallicity term, [M/H] = log10(Z/0.02)), freedman14_lodders03, unscaled",
+        },
+    ];
+}
+
 /// `[escape]`: photo-evaporation (CR16 §2.3).
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
 #[serde(default, deny_unknown_fields)]
@@ -432,6 +476,8 @@ pub struct Config {
     pub run: RunConfig,
     /// `[atm]`.
     pub atm: AtmConfig,
+    /// `[kap]`.
+    pub kap: KapConfig,
     /// `[escape]`.
     pub escape: EscapeConfig,
     /// `[controls]`: numerical controls of the solver.
@@ -446,6 +492,7 @@ pub fn sections() -> Vec<(&'static str, &'static [FieldDoc])> {
         (EosConfig::SECTION, EosConfig::FIELDS),
         (RunConfig::SECTION, RunConfig::FIELDS),
         (AtmConfig::SECTION, AtmConfig::FIELDS),
+        (KapConfig::SECTION, KapConfig::FIELDS),
         (EscapeConfig::SECTION, EscapeConfig::FIELDS),
         (
             kelvin_engine::Controls::SECTION,

@@ -87,12 +87,16 @@ pub struct SharedTables {
 }
 
 impl SharedTables {
-    /// Parses the tables for the `[eos]` section of `cfg`.
-    pub fn load(cfg: &EosConfig) -> Result<Self, PhysicsError> {
-        let comp = composition(cfg)?;
-        let eos = build_eos(cfg)?;
+    /// Parses the tables for the `[eos]` and `[kap]` sections of a configuration.
+    pub fn load(cfg: &Config) -> Result<Self, PhysicsError> {
+        let kap_cfg = &cfg.kap;
+        let comp = composition(&cfg.eos)?;
+        let eos = build_eos(&cfg.eos)?;
         let kap = kelvin_kap::Cr16Opacity::new(kelvin_kap::Cr16Options {
             cache_composition: Some(comp),
+            blend_log10_t_lower: kap_cfg.blend_log10_t_lower,
+            blend_log10_t_upper: kap_cfg.blend_log10_t_upper,
+            z_scaling: kap_cfg.z_scaling,
             ..kelvin_kap::Cr16Options::default()
         })?;
         Ok(Self {

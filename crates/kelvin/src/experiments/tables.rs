@@ -182,7 +182,7 @@ pub fn run_cells(
     jobs: usize,
     progress: bool,
 ) -> Result<Vec<CellResult>, ReproduceError> {
-    let tables = SharedTables::load(&base.eos)?;
+    let tables = SharedTables::load(base)?;
     let pool = rayon::ThreadPoolBuilder::new()
         .num_threads(jobs.max(1))
         .build()
