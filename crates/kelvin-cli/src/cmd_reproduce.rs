@@ -13,6 +13,8 @@ pub enum Experiment {
     Table2,
     /// CR16 Table 3: ice–rock cores, radii at 10 Gyr, no mass loss.
     Table3,
+    /// CR16 Table 4: refit the radius model to kelvin's grid (rocky and ice–rock).
+    Table4,
 }
 
 /// Arguments of `kelvin reproduce`.
@@ -37,6 +39,9 @@ pub struct ReproduceArgs {
 
 /// Runs `kelvin reproduce`.
 pub fn run(a: &ReproduceArgs) -> Result<(), Box<dyn std::error::Error>> {
+    if let Experiment::Table4 = a.experiment {
+        return run_table4(a);
+    }
     let (name, file, core, title) = match a.experiment {
         Experiment::Table2 => (
             "table2",
@@ -44,7 +49,7 @@ pub fn run(a: &ReproduceArgs) -> Result<(), Box<dyn std::error::Error>> {
             CoreChoice::Rocky,
             "CR16 Table 2 (rocky cores, 10 Gyr): paper vs kelvin",
         ),
-        Experiment::Table3 => (
+        Experiment::Table3 | Experiment::Table4 => (
             "table3",
             "table3_icerock_10gyr_radii.csv",
             CoreChoice::Icerock,
@@ -60,11 +65,7 @@ pub fn run(a: &ReproduceArgs) -> Result<(), Box<dyn std::error::Error>> {
         Some(p) => Config::from_file(p)?,
         None => Config::default(),
     };
-    let jobs = a.jobs.unwrap_or_else(|| {
-        std::thread::available_parallelism()
-            .map(|n| n.get())
-            .unwrap_or(1)
-    });
+    let jobs = jobs_or_cores(a.jobs);
     let out = a
         .out
         .clone()
@@ -95,6 +96,56 @@ pub fn run(a: &ReproduceArgs) -> Result<(), Box<dyn std::error::Error>> {
     );
     println!(
         "written: {0}/{name}.csv, {0}/{name}_summary.txt, {0}/{name}.svg, {0}/{name}.png",
+        out.display()
+    );
+    Ok(())
+}
+
+fn jobs_or_cores(jobs: Option<usize>) -> usize {
+    jobs.unwrap_or_else(|| {
+        std::thread::available_parallelism()
+            .map(|n| n.get())
+            .unwrap_or(1)
+    })
+}
+
+fn run_table4(a: &ReproduceArgs) -> Result<(), Box<dyn std::error::Error>> {
+    use kelvin::experiments::table4::reproduce_table4;
+    let reference = a
+        .reference
+        .clone()
+        .unwrap_or_else(|| PathBuf::from("reference/table4_fit_coefficients.csv"));
+    let base = match &a.config {
+        Some(p) => Config::from_file(p)?,
+        None => Config::default(),
+    };
+    let out = a
+        .out
+        .clone()
+        .unwrap_or_else(|| PathBuf::from("runs/table4"));
+    let jobs = jobs_or_cores(a.jobs);
+    for core in [CoreChoice::Rocky, CoreChoice::Icerock] {
+        let t0 = std::time::Instant::now();
+        let o = reproduce_table4(
+            core,
+            &reference,
+            &base,
+            &out,
+            jobs,
+            std::io::stderr().is_terminal(),
+        )?;
+        println!(
+            "{:?} cores: {} tracks ({} reached 10 Gyr) in {:.1} s; {} samples fitted",
+            core,
+            o.tracks,
+            o.tracks_complete,
+            t0.elapsed().as_secs_f64(),
+            o.fit.n_used
+        );
+        println!("{}", o.markdown);
+    }
+    println!(
+        "written: {}/table4_{{rocky,icerock}}.{{csv,md,svg,png}}",
         out.display()
     );
     Ok(())

@@ -59,7 +59,7 @@ pub fn validate_spec(spec: &GridSpec) -> Result<(), kelvin_grid::GridError> {
 }
 
 /// Keeps the two rows bracketing each requested age.
-struct Sampler {
+pub(crate) struct Sampler {
     ages_yr: Vec<f64>,
     prev: Option<HistoryRow>,
     /// Per age: the row just before (or at) it and the first row after it.
@@ -81,6 +81,31 @@ impl Observer for Sampler {
     }
 }
 
+impl Sampler {
+    /// A sampler for the given ages [yr].
+    pub(crate) fn new(ages_yr: Vec<f64>) -> Self {
+        Self {
+            found: vec![None; ages_yr.len()],
+            ages_yr,
+            prev: None,
+            last: None,
+        }
+    }
+
+    /// Every numeric history value at requested age `i`, interpolated in ln(age) between the
+    /// bracketing rows; `None` if the run did not reach that age.
+    pub(crate) fn values_at(&self, i: usize) -> Option<Vec<(String, f64)>> {
+        let (r0, r1) = self.found.get(i)?.as_ref()?;
+        let a = self.ages_yr[i];
+        let w = if r1.star_age > r0.star_age && r0.star_age > 0.0 {
+            (a.ln() - r0.star_age.ln()) / (r1.star_age.ln() - r0.star_age.ln())
+        } else {
+            1.0
+        };
+        Some(interpolate(&history_values(r0), &history_values(r1), w))
+    }
+}
+
 /// Linear interpolation in ln(age) between two history rows.
 fn interpolate(a: &[(&'static str, f64)], b: &[(&'static str, f64)], w: f64) -> Vec<(String, f64)> {
     a.iter()
@@ -92,26 +117,13 @@ fn interpolate(a: &[(&'static str, f64)], b: &[(&'static str, f64)], w: f64) -> 
 /// Evolves one grid point and samples its history.
 pub fn run_point(point: &RunPoint, tables: &SharedTables) -> Result<RunResult, String> {
     let cfg = point_config(point)?;
-    let ages_yr: Vec<f64> = point.ages_gyr.iter().map(|a| a * 1.0e9).collect();
-    let mut s = Sampler {
-        found: vec![None; ages_yr.len()],
-        ages_yr,
-        prev: None,
-        last: None,
-    };
+    let mut s = Sampler::new(point.ages_gyr.iter().map(|a| a * 1.0e9).collect());
     let summary = evolve_in_memory(&cfg, tables, &mut s).map_err(|e| e.to_string())?;
     let mut samples = Vec::new();
     for (i, age_gyr) in point.ages_gyr.iter().enumerate() {
-        let Some((r0, r1)) = &s.found[i] else {
+        let Some(all) = s.values_at(i) else {
             continue; // not reached: the grid records the stop reason with empty values
         };
-        let a = age_gyr * 1.0e9;
-        let w = if r1.star_age > r0.star_age && r0.star_age > 0.0 {
-            (a.ln() - r0.star_age.ln()) / (r1.star_age.ln() - r0.star_age.ln())
-        } else {
-            1.0
-        };
-        let all = interpolate(&history_values(r0), &history_values(r1), w);
         let cols = point
             .columns
             .iter()

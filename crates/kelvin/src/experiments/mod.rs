@@ -2,4 +2,5 @@
 //! and writes a CSV, a summary and a figure.
 
 pub mod fit;
+pub mod table4;
 pub mod tables;

@@ -1,0 +1,178 @@
+//! CR16 Table 4: refit the quadratic model of log10(R_p − R_core) (CR16 §4.1, eq. 5) to
+//! kelvin's own radii over the paper's validity range, and compare the coefficients.
+
+use super::fit::{
+    comparison_markdown, fit, predict_radius_rearth, read_table4, CoreKindForFit, FitResult,
+    FitSample,
+};
+use super::tables::ReproduceError;
+use crate::config::{Config, CoreChoice};
+use crate::gridrun::Sampler;
+use crate::physics::SharedTables;
+use crate::run::evolve_in_memory;
+use indicatif::{ProgressBar, ProgressStyle};
+use rayon::prelude::*;
+use std::fmt::Write as _;
+use std::path::Path;
+
+/// The grid of the refit: inside CR16's validity range (1–20 M⊕, f_env 1e-4–0.2, 4–400 F⊕),
+/// sampled at five ages between 0.1 and 10 Gyr.
+pub const MASSES_MEARTH: [f64; 6] = [1.0, 2.0, 4.0, 8.0, 13.0, 20.0];
+/// Envelope fractions of the refit grid.
+pub const F_ENVS: [f64; 6] = [1e-4, 1e-3, 0.005, 0.02, 0.07, 0.2];
+/// Fluxes of the refit grid [F⊕].
+pub const FLUXES_FEARTH: [f64; 4] = [4.0, 20.0, 100.0, 400.0];
+/// Sample ages [Gyr].
+pub const AGES_GYR: [f64; 5] = [0.1, 0.3, 1.0, 3.0, 10.0];
+
+/// Outcome of one core kind's refit.
+pub struct Table4Outcome {
+    /// Which core.
+    pub core: CoreKindForFit,
+    /// Tracks run.
+    pub tracks: usize,
+    /// Tracks that reached 10 Gyr.
+    pub tracks_complete: usize,
+    /// The fit to kelvin's radii.
+    pub fit: FitResult,
+    /// Markdown table, paper vs kelvin.
+    pub markdown: String,
+}
+
+/// Runs the grid for one core kind and refits; writes `DIR/table4_<core>.{csv,md}` and a
+/// figure of kelvin's radii against the paper's fit.
+pub fn reproduce_table4(
+    core: CoreChoice,
+    reference: &Path,
+    base: &Config,
+    out: &Path,
+    jobs: usize,
+    progress: bool,
+) -> Result<Table4Outcome, ReproduceError> {
+    let (paper_rocky, paper_icerock) =
+        read_table4(reference).map_err(|e| ReproduceError::Reference {
+            path: reference.to_path_buf(),
+            line: 0,
+            reason: e.to_string(),
+        })?;
+    let (kind, paper, label) = match core {
+        CoreChoice::Icerock => (CoreKindForFit::IceRock, paper_icerock, "icerock"),
+        _ => (CoreKindForFit::Rocky, paper_rocky, "rocky"),
+    };
+    let tables = SharedTables::load(base)?;
+    let mut planets = Vec::new();
+    for &m in &MASSES_MEARTH {
+        for &f in &F_ENVS {
+            for &s in &FLUXES_FEARTH {
+                planets.push((m, f, s));
+            }
+        }
+    }
+    let pool = rayon::ThreadPoolBuilder::new()
+        .num_threads(jobs.max(1))
+        .build()
+        .map_err(|e| ReproduceError::Pool(e.to_string()))?;
+    let bar = progress.then(|| {
+        let b = ProgressBar::new(planets.len() as u64);
+        b.set_style(
+            ProgressStyle::with_template(
+                "{elapsed_precise} [{bar:30}] {pos}/{len} tracks, ETA {eta}",
+            )
+            .unwrap_or_else(|_| ProgressStyle::default_bar()),
+        );
+        b
+    });
+    let tracks: Vec<(f64, f64, f64, Vec<Option<f64>>)> = pool.install(|| {
+        planets
+            .par_iter()
+            .map(|&(m, f, s)| {
+                let mut cfg = base.clone();
+                cfg.planet.mass_mearth = Some(m);
+                cfg.planet.f_env = Some(f);
+                cfg.planet.flux_fearth = Some(s);
+                cfg.planet.a_au = None;
+                cfg.planet.core = core;
+                cfg.run.age_gyr = 10.0;
+                cfg.run.mass_loss = false;
+                let mut smp = Sampler::new(AGES_GYR.iter().map(|a| a * 1.0e9).collect());
+                let ok = evolve_in_memory(&cfg, &tables, &mut smp).is_ok();
+                let radii = (0..AGES_GYR.len())
+                    .map(|i| {
+                        ok.then(|| smp.values_at(i))
+                            .flatten()
+                            .and_then(|v| v.iter().find(|(n, _)| n == "radius_rearth").map(|x| x.1))
+                    })
+                    .collect();
+                if let Some(b) = &bar {
+                    b.inc(1);
+                }
+                (m, f, s, radii)
+            })
+            .collect()
+    });
+    if let Some(b) = &bar {
+        b.finish_and_clear();
+    }
+    let mut samples = Vec::new();
+    let mut csv = String::from(
+        "mass_mearth,f_env,flux_fearth,age_gyr,radius_kelvin_rearth,radius_paper_fit_rearth\n",
+    );
+    let mut points = Vec::new();
+    for (m, f, s, radii) in &tracks {
+        for (age, r) in AGES_GYR.iter().zip(radii) {
+            let fit_r = predict_radius_rearth(&paper.coefficients, kind, *m, *f, *s, *age);
+            let _ = writeln!(csv, "{m},{f},{s},{age},{},{fit_r}", r.unwrap_or(f64::NAN));
+            if let Some(r) = r {
+                samples.push(FitSample {
+                    mass_mearth: *m,
+                    f_env: *f,
+                    flux_fearth: *s,
+                    age_gyr: *age,
+                    radius_rearth: *r,
+                    core: kind,
+                });
+                points.push(kelvin_plot::ComparisonPoint {
+                    group: format!("{age} Gyr"),
+                    reference: fit_r,
+                    model: *r,
+                    x: *m,
+                });
+            }
+        }
+    }
+    let complete = tracks
+        .iter()
+        .filter(|t| t.3.last().is_some_and(|r| r.is_some()))
+        .count();
+    let result = fit(&samples).map_err(|e| ReproduceError::Reference {
+        path: reference.to_path_buf(),
+        line: 0,
+        reason: format!("refit failed: {e}"),
+    })?;
+    let md = comparison_markdown(&result, &paper);
+    std::fs::create_dir_all(out).map_err(|source| crate::io::OutputError::Io {
+        path: out.to_path_buf(),
+        source,
+    })?;
+    crate::io::write_atomic(&out.join(format!("table4_{label}.csv")), &csv)?;
+    crate::io::write_atomic(&out.join(format!("table4_{label}.md")), &md)?;
+    if !points.is_empty() {
+        let fig = kelvin_plot::ComparisonFigure::new(
+            format!("CR16 Table 4 fit ({label}) vs kelvin radii"),
+            "R_p [R⊕]",
+            kelvin_plot::Scale::Log10,
+            kelvin_plot::AxisSpec::log10("M_p [M⊕]"),
+            points,
+        );
+        let mut fig = fig;
+        fig.reference_name = "paper's fit".into();
+        kelvin_plot::plot_comparison(&fig, &out.join(format!("table4_{label}")))?;
+    }
+    Ok(Table4Outcome {
+        core: kind,
+        tracks: tracks.len(),
+        tracks_complete: complete,
+        fit: result,
+        markdown: md,
+    })
+}
