@@ -402,27 +402,12 @@ fn is_unphysical_row(r: &[f64; N_COLUMNS]) -> bool {
     r.iter().any(|v| !v.is_finite()) || r[2] < LOG10_RHO_MIN_PHYSICAL
 }
 
-/// Node slopes df/dx of samples `f` on a uniform grid of spacing `h`: central difference
-/// inside, one-sided at the edges and next to a missing (NaN) neighbour, NaN where `f` is NaN
-/// or isolated. The same three-point rule as `kelvin_api::math::interp` (whose helper is
-/// private), so the stability rules 3–4 judge the slopes the interpolants themselves use.
+/// Node slopes df/dx of samples `f` on a uniform grid of spacing `h`, by the three-point rule
+/// every kelvin interpolant uses ([`kelvin_api::math::node_slopes`]), so the stability rules
+/// 3–4 judge the slopes the interpolants themselves use.
 fn uniform_slopes(f: &[f64], h: f64) -> Vec<f64> {
-    let n = f.len();
-    (0..n)
-        .map(|i| {
-            if f[i].is_nan() {
-                return f64::NAN;
-            }
-            let left = i > 0 && !f[i - 1].is_nan();
-            let right = i + 1 < n && !f[i + 1].is_nan();
-            match (left, right) {
-                (true, true) => (f[i + 1] - f[i - 1]) / (2.0 * h),
-                (true, false) => (f[i] - f[i - 1]) / h,
-                (false, true) => (f[i + 1] - f[i]) / h,
-                (false, false) => f64::NAN,
-            }
-        })
-        .collect()
+    let x: Vec<f64> = (0..f.len()).map(|i| i as f64 * h).collect();
+    kelvin_api::math::node_slopes(&x, f)
 }
 
 /// Slopes along T (∂/∂ln T at fixed P) of an isotherm-major field.

@@ -107,8 +107,9 @@ impl Axis {
 }
 
 /// Node slopes of samples `f` on `x`: three-point formula inside, one-sided at edges and next
-/// to NaN neighbours; NaN where `f` itself is NaN or isolated.
-fn node_slopes(x: &[f64], f: &[f64]) -> Vec<f64> {
+/// to NaN neighbours; NaN where `f` itself is NaN or isolated. Shared by every table
+/// interpolant of kelvin, so they all use the same slopes.
+pub fn node_slopes(x: &[f64], f: &[f64]) -> Vec<f64> {
     let n = x.len();
     (0..n)
         .map(|i| {

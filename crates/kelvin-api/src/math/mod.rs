@@ -2,4 +2,4 @@
 
 pub mod interp;
 
-pub use interp::{Axis, Grid2, Hermite1, InterpError};
+pub use interp::{node_slopes, Axis, Grid2, Hermite1, InterpError};

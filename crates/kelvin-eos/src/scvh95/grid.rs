@@ -11,34 +11,9 @@
 //! block, run with AVX2 + FMA where the CPU has them. This stores each node's data in the
 //! four cells around it (≈ 13 MB for the SCvH tables instead of ≈ 3 MB). The equality with
 //! `Grid2` (and the exact reproduction of Hermite data) is checked in unit tests below.
-//! (`kelvin_api` keeps its node-slope routine private, so it is repeated here.)
+//! Node slopes come from [`kelvin_api::math::node_slopes`].
 
-use kelvin_api::math::{Axis, InterpError};
-
-/// Node slopes of `f` on `x` — the three-point formula of `kelvin_api::math::interp`.
-fn node_slopes(x: &[f64], f: &[f64]) -> Vec<f64> {
-    let n = x.len();
-    (0..n)
-        .map(|i| {
-            if f[i].is_nan() {
-                return f64::NAN;
-            }
-            let left = (i > 0 && !f[i - 1].is_nan()).then(|| i - 1);
-            let right = (i + 1 < n && !f[i + 1].is_nan()).then_some(i + 1);
-            match (left, right) {
-                (Some(l), Some(r)) => {
-                    let h0 = x[i] - x[l];
-                    let h1 = x[r] - x[i];
-                    (h0 * h0 * f[r] - h1 * h1 * f[l] + (h1 * h1 - h0 * h0) * f[i])
-                        / (h0 * h1 * (h0 + h1))
-                }
-                (Some(l), None) => (f[i] - f[l]) / (x[i] - x[l]),
-                (None, Some(r)) => (f[r] - f[i]) / (x[r] - x[i]),
-                (None, None) => f64::NAN,
-            }
-        })
-        .collect()
-}
+use kelvin_api::math::{node_slopes, Axis, InterpError};
 
 /// Node slopes of every field along x (`dir = 0`) or y (`dir = 1`); `vals[i * ny + j]`.
 pub(crate) fn slopes_2d(x: &[f64], y: &[f64], vals: &[f64], dir: usize) -> Vec<f64> {
