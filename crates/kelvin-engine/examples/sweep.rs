@@ -36,6 +36,11 @@ fn main() {
                 (Some(e), _) => e.clone(),
                 (None, Some(StopReason::NumericalFailure { reason, age_yr, .. })) =>
                     format!("{age_yr:.3e} yr: {reason}"),
+                (None, Some(StopReason::OutsideMicrophysicsDomain { detail, age_yr })) =>
+                    format!("{age_yr:.3e} yr: {detail}"),
+                (None, Some(StopReason::EnvelopeStripped { age_yr })) => format!("{age_yr:.3e} yr"),
+                (None, Some(StopReason::EnvelopeUnbound { age_yr, reason })) =>
+                    format!("{age_yr:.3e} yr: {reason:?}"),
                 _ => String::new(),
             }
         );

@@ -228,6 +228,13 @@ impl MassLoss for PlanetEscape {
     }
 }
 
+/// RK4 step in ln P of the τ = 2/3 and τ_v = 1 integrations above the boundary
+/// (`kelvin-planet`'s `photosphere_step_ln_p`, default 0.02). These run once per attempted
+/// step and were a third of the run time of a track at 0.02; at 0.1 the RK4 error (∝ h⁴)
+/// of the photospheric radius offset is ~6e-5 relative, far below the 0.5 % convergence
+/// requirement on R (checked against 0.02 on the CR16 Table 2 cells: see the engine report).
+pub const PHOTOSPHERE_STEP_LN_P: f64 = 0.1;
+
 /// The shared tables of CR16's microphysics (SCvH95 EOS, MESA r7623 opacities), loaded
 /// once and shared by every run.
 #[derive(Clone)]
@@ -269,6 +276,7 @@ impl Cr16Tables {
     ) -> Result<Physics, EngineError> {
         let atm = kp::Guillot10::new(kp::Guillot10Params {
             bond_albedo: spec.bond_albedo,
+            photosphere_step_ln_p: PHOTOSPHERE_STEP_LN_P,
             ..kp::Guillot10Params::default()
         })
         .map_err(|e| PhysicsError::Boundary {

@@ -66,6 +66,13 @@ pub struct Controls {
     pub strip_f_env: f64,
     /// Envelope-unbound stop: τ = 2/3 radius beyond this multiple of the Hill radius.
     pub unbound_hill_fraction: f64,
+    /// Envelope-unbound stop during the evolution: τ = 2/3 radius beyond this multiple of the
+    /// Bondi radius G M_p μ m_u / (2 k_B T_eq), μ = 2.35 (the "boil-off" regime of Owen &
+    /// Wu 2016, where a Parker wind removes the envelope on its sound-crossing time). The
+    /// default 1 stops a run whose photosphere lies beyond the isothermal sonic point, where
+    /// no hydrostatic envelope exists; it is kept above `initial_max_bondi_fraction` so that
+    /// a marginal initial model is not stopped by its first small expansion.
+    pub unbound_bondi_fraction: f64,
     /// Initial model: largest radius of an acceptable bound static model, as a fraction of
     /// the Hill radius (the hottest-bound search for M_p < 17 M⊕ uses it).
     pub initial_max_hill_fraction: f64,
@@ -112,6 +119,7 @@ impl Default for Controls {
             mass_loss_start_yr: 1.0e7,
             strip_f_env: 1.0e-6,
             unbound_hill_fraction: 1.0,
+            unbound_bondi_fraction: 1.0,
             initial_max_hill_fraction: 0.5,
             initial_max_bondi_fraction: 0.2,
             initial_max_core_radii: 20.0,
@@ -151,6 +159,7 @@ impl Documented for Controls {
         FieldDoc { key: "mass_loss_start_yr", unit: "yr", doc: "age at which mass loss starts (CR16 §2.1, after Lopez et al. 2012)" },
         FieldDoc { key: "strip_f_env", unit: "", doc: "stop as a bare core when f_env = M_env/M_p falls below this (CR16 §3.1: 1e-6)" },
         FieldDoc { key: "unbound_hill_fraction", unit: "", doc: "stop as unbound when R(τ=2/3) exceeds this multiple of the Hill radius" },
+        FieldDoc { key: "unbound_bondi_fraction", unit: "", doc: "stop as unbound when R(τ=2/3) exceeds this multiple of the Bondi radius G M μ m_u/(2 k T_eq), μ = 2.35 (boil-off, Owen & Wu 2016)" },
         FieldDoc { key: "initial_max_hill_fraction", unit: "", doc: "initial model: largest radius of a bound static model / Hill radius" },
         FieldDoc { key: "initial_max_bondi_fraction", unit: "", doc: "initial model: largest radius of a bound static model / Bondi radius G M μ m_u/(2 k T_eq), μ = 2.35" },
         FieldDoc { key: "initial_max_core_radii", unit: "", doc: "initial model: largest radius of a bound static model in core radii" },
@@ -197,6 +206,7 @@ impl Controls {
             ("dt_target_dm_env", self.dt_target_dm_env),
             ("strip_f_env", self.strip_f_env),
             ("unbound_hill_fraction", self.unbound_hill_fraction),
+            ("unbound_bondi_fraction", self.unbound_bondi_fraction),
             ("initial_max_hill_fraction", self.initial_max_hill_fraction),
             (
                 "initial_max_bondi_fraction",

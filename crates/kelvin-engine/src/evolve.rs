@@ -168,6 +168,10 @@ pub enum UnboundReason {
     BeyondHillRadius,
     /// The escape model reported Roche-lobe overflow (R_EUV ≥ R_Hill).
     RocheLobeOverflow,
+    /// The τ = 2/3 radius exceeded `unbound_bondi_fraction` of the Bondi radius at T_eq: the
+    /// envelope has inflated into the boil-off regime (Owen & Wu 2016), where it is not
+    /// hydrostatic.
+    BeyondBondiRadius,
 }
 
 /// Why a run ended.
@@ -189,6 +193,19 @@ pub enum StopReason {
         /// Why.
         reason: UnboundReason,
     },
+    /// The structure reached the edge of a microphysics component's domain (e.g. the
+    /// SCvH95 hydrogen table ends at log P = 11.4 on its log T ≤ 3.54 isotherms, so a cold
+    /// adiabat at P > 0.25 Mbar and T < 4200 K has no EOS), and smaller time steps did not
+    /// avoid it. Not a solver failure: the physics given cannot describe the next state.
+    /// At age 0 it means the initial-model search found no bound envelope while some of its
+    /// trial envelopes at the planet's irradiation left a table (whether a bound envelope
+    /// exists is then undetermined with these tables).
+    OutsideMicrophysicsDomain {
+        /// Age of the last accepted model [yr].
+        age_yr: f64,
+        /// The component's error at the first failed attempt.
+        detail: String,
+    },
     /// The retry budget was exhausted.
     NumericalFailure {
         /// Age of the last accepted model [yr].
@@ -209,6 +226,7 @@ impl StopReason {
             Self::MaxAge => "max_age",
             Self::EnvelopeStripped { .. } => "envelope_stripped",
             Self::EnvelopeUnbound { .. } => "envelope_unbound",
+            Self::OutsideMicrophysicsDomain { .. } => "outside_microphysics_domain",
             Self::NumericalFailure { .. } => "numerical_failure",
             Self::MaxSteps => "max_steps",
         }
@@ -418,10 +436,16 @@ fn make_row(
 
 /// Builds the initial model requested by the planet description. `Ok(None)` means no bound
 /// static envelope exists (a stop reason, not an error).
+///
+/// `roche_fraction` is the Roche-lobe radius over the Hill radius and `r_max_roche_cm` the
+/// radius cap of a bound model with the Hill-radius cap replaced by the Roche lobe (the
+/// fallback search of the default initial state).
 fn build_initial(
     set: &Setup<'_>,
     initial: InitialState,
     m_p_mearth: f64,
+    roche_fraction: f64,
+    r_max_roche_cm: f64,
 ) -> Result<Option<(f64, StaticModel)>, EngineError> {
     let at = |s: f64| -> Result<Option<StaticModel>, EngineError> {
         match initial::static_model_at_entropy(set, s) {
@@ -451,7 +475,39 @@ fn build_initial(
                 match initial::hottest_bound(set, s_lo, s_law, set.controls.initial_s_tolerance_kb)
                 {
                     Ok(x) => Ok(Some(x)),
-                    Err(EngineError::InitialModel { .. }) => Ok(None),
+                    Err(EngineError::InitialModel { .. })
+                        if roche_fraction > set.controls.initial_max_hill_fraction =>
+                    {
+                        // Fallback: no bound model within `initial_max_hill_fraction` of the
+                        // Hill radius. Search again up to the planet's Roche lobe (Eggleton
+                        // 1983), the physical limit of a bound envelope.
+                        let wide = Controls {
+                            initial_max_hill_fraction: roche_fraction,
+                            ..set.controls.clone()
+                        };
+                        let set2 = Setup {
+                            r_max_cm: r_max_roche_cm,
+                            controls: &wide,
+                            ..*set
+                        };
+                        match initial::hottest_bound(
+                            &set2,
+                            s_lo,
+                            s_law,
+                            set.controls.initial_s_tolerance_kb,
+                        ) {
+                            Ok(x) => Ok(Some(x)),
+                            Err(EngineError::InitialModel { .. }) => {
+                                initial::continue_in_flux(set, s_lo, s_law, 1e-3 * set.f_bol)
+                            }
+                            Err(e) => Err(e),
+                        }
+                    }
+                    // Fallback: relax a model found at a lower irradiation (down to 1e-3 of
+                    // the planet's flux) to this one.
+                    Err(EngineError::InitialModel { .. }) => {
+                        initial::continue_in_flux(set, s_lo, s_law, 1e-3 * set.f_bol)
+                    }
                     Err(e) => Err(e),
                 }
             }
@@ -569,10 +625,13 @@ pub fn evolve(
     let f_bol0 = f_bol(phys, &orbit, 0.0)?;
     // Radius cap of a bound initial model: a fraction of min(Hill, Bondi at T_eq).
     let t_eq = (f_bol0 * (1.0 - spec.bond_albedo) / (4.0 * SIGMA_SB_CGS)).powf(0.25);
-    let r_bondi = G_CGS * m_p * 2.35 * M_U_CGS / (2.0 * K_BOLTZMANN_CGS * t_eq.max(1.0));
-    let r_max_cm = (controls.initial_max_hill_fraction * orbit.r_hill_cm)
-        .min(controls.initial_max_bondi_fraction * r_bondi)
+    let r_bondi = bondi_radius_cm(m_p, t_eq);
+    let r_max_other_cm = (controls.initial_max_bondi_fraction * r_bondi)
         .min(controls.initial_max_core_radii * r_core);
+    let r_max_cm = (controls.initial_max_hill_fraction * orbit.r_hill_cm).min(r_max_other_cm);
+    let roche_fraction = initial::roche_lobe_hill_fraction(m_p / phys.host.mass_g());
+    let r_max_roche_cm = (roche_fraction * orbit.r_hill_cm).min(r_max_other_cm);
+    let domain_log = std::cell::RefCell::new(None);
     let set = Setup {
         r_max_cm,
         phys,
@@ -584,13 +643,31 @@ pub fn evolve(
         albedo: spec.bond_albedo,
         r_hill_cm: orbit.r_hill_cm,
         controls,
+        domain_log: Some(&domain_log),
     };
-    let Some((s0_kb, sm)) = build_initial(&set, spec.initial, m_p / M_EARTH_CGS)? else {
-        return Ok(RunSummary {
-            stop: StopReason::EnvelopeUnbound {
+    let Some((s0_kb, sm)) = build_initial(
+        &set,
+        spec.initial,
+        m_p / M_EARTH_CGS,
+        roche_fraction,
+        r_max_roche_cm,
+    )?
+    else {
+        // A search whose trial envelopes (at the planet's own irradiation) left the
+        // microphysics tables has not shown that no bound envelope exists: whether one
+        // exists is undetermined with these tables; say which table stopped it.
+        let stop = match domain_log.borrow_mut().take() {
+            Some(detail) => StopReason::OutsideMicrophysicsDomain {
+                age_yr: 0.0,
+                detail: format!("no initial model found; {detail}"),
+            },
+            None => StopReason::EnvelopeUnbound {
                 age_yr: 0.0,
                 reason: UnboundReason::NoStaticModel,
             },
+        };
+        return Ok(RunSummary {
+            stop,
             steps: 0,
             retries: 0,
             newton_iterations: 0,
@@ -649,6 +726,11 @@ fn evolve_from(
     emit(observer, c, &row0, &model, &sys);
     let mut last_row = row0;
     let mass_loss_on = run.spec.mass_loss && phys.escape.is_some();
+    // The rate of the previous step and the age it was evaluated at (for the second-order
+    // extrapolation of Ṁ over the step, see `extrapolated_rate`).
+    let mut prev_rate: Option<(f64, f64)> = None;
+    // The last microphysics-domain failure of any attempt: (accepted steps at the time, text).
+    let mut last_domain_failure: Option<(usize, String)> = None;
 
     let stop = loop {
         if model.age_s >= run.max_age_s * (1.0 - 1e-12) {
@@ -701,13 +783,21 @@ fn evolve_from(
             }
         }
         let m_env = model.m_env_g();
+        let slope = match prev_rate {
+            Some((m_old, age_old)) if rate.mdot_g_s > 0.0 && m_old > 0.0 => {
+                (rate.mdot_g_s - m_old) / (model.age_s - age_old).max(1.0)
+            }
+            _ => 0.0,
+        };
+        let rate_now = rate;
         if rate.mdot_g_s > 0.0 {
             dt = dt.min(c.dt_target_dm_env * m_env / rate.mdot_g_s);
             // Stripping within this step?
             let m_p = model.m_total_g();
             let dm_needed = (m_env - c.strip_f_env * m_p) / (1.0 - c.strip_f_env);
-            if rate.mdot_g_s * dt >= dm_needed {
-                let t_strip = dm_needed / rate.mdot_g_s;
+            let mdot_eff = extrapolated_rate(rate.mdot_g_s, slope, dt);
+            if mdot_eff * dt >= dm_needed {
+                let t_strip = dm_needed / mdot_eff;
                 mass_lost += dm_needed;
                 break StopReason::EnvelopeStripped {
                     age_yr: (model.age_s + t_strip) / YEAR_S,
@@ -722,12 +812,27 @@ fn evolve_from(
         // Attempt the step, retrying with smaller dt.
         let mut retries_here = 0usize;
         let mut iters_here = 0usize;
+        // The first microphysics-domain failure of this step, if any.
+        let mut domain_failure: Option<String> = None;
+        // Δt and change ratio of the last redo of this step.
+        let mut last_redo: Option<(f64, f64)> = None;
         let outcome = loop {
+            rate = EscapeRate {
+                mdot_g_s: extrapolated_rate(rate_now.mdot_g_s, slope, dt),
+                ..rate_now
+            };
             let res = attempt_step(run, &model, &s_prev, &sys, dt, rate, &comp, &settings);
             match res {
                 Ok((trial, trial_sys, it, dm_removed, ratio)) => {
                     iters_here += it;
-                    if ratio > c.dt_redo_ratio && dt > 1e-6 * YEAR_S {
+                    // A change that did not shrink when Δt was cut (to under half) is not a
+                    // time-discretisation error (e.g. the response of the outer layers to the
+                    // mass removed, or remeshing): accept it instead of redoing further.
+                    let insensitive = last_redo.is_some_and(|(dt_r, ratio_r): (f64, f64)| {
+                        dt < 0.5 * dt_r && ratio > REDO_INSENSITIVE_FRACTION * ratio_r
+                    });
+                    if ratio > c.dt_redo_ratio && dt > 1e-6 * YEAR_S && !insensitive {
+                        last_redo = Some((dt, ratio));
                         retries_here += 1;
                         total_retries += 1;
                         dt *= (0.8 / ratio).max(0.1);
@@ -740,11 +845,20 @@ fn evolve_from(
                     }
                     break Ok((trial, trial_sys, dm_removed, ratio));
                 }
-                Err(msg) => {
+                Err(fail) => {
+                    if fail.domain {
+                        if domain_failure.is_none() {
+                            domain_failure = Some(fail.msg.clone());
+                        }
+                        last_domain_failure = Some((steps, fail.msg.clone()));
+                    }
+                    let msg = fail.msg;
                     iters_here += c.newton_max_iterations;
                     retries_here += 1;
                     total_retries += 1;
-                    if retries_here > c.max_retries_per_step || total_retries > c.max_retries_total
+                    if retries_here > c.max_retries_per_step
+                        || total_retries > c.max_retries_total
+                        || dt < DT_MIN_AGE_FRACTION * model.age_s
                     {
                         break Err(msg);
                     }
@@ -756,6 +870,32 @@ fn evolve_from(
         let (trial, trial_sys, dm_removed, ratio) = match outcome {
             Ok(x) => x,
             Err(reason) => {
+                // Classify the failure (ENGINE decisions: every stop carries a reason).
+                // 1. An envelope that the current Ṁ removes within a small fraction of the
+                //    age is stripped: the step failed on the last wisp of gas.
+                if rate_now.mdot_g_s > 0.0 {
+                    let m_p = model.m_total_g();
+                    let dm_needed = (model.m_env_g() - c.strip_f_env * m_p) / (1.0 - c.strip_f_env);
+                    let t_strip = dm_needed.max(0.0) / rate_now.mdot_g_s;
+                    if t_strip < STRIP_EXTRAPOLATION_AGE_FRACTION * model.age_s {
+                        mass_lost += dm_needed.max(0.0);
+                        break StopReason::EnvelopeStripped {
+                            age_yr: (model.age_s + t_strip) / YEAR_S,
+                        };
+                    }
+                }
+                // 2. The structure left the domain of a microphysics table in this step, or
+                //    in one of the last DOMAIN_MEMORY_STEPS steps (which then only went on
+                //    at ever smaller Δt along the table's edge).
+                let recent = last_domain_failure
+                    .filter(|(at, _)| steps.saturating_sub(*at) <= DOMAIN_MEMORY_STEPS)
+                    .map(|(_, m)| m);
+                if let Some(detail) = domain_failure.or(recent) {
+                    break StopReason::OutsideMicrophysicsDomain {
+                        age_yr: model.age_s / YEAR_S,
+                        detail,
+                    };
+                }
                 break StopReason::NumericalFailure {
                     age_yr: model.age_s / YEAR_S,
                     dt_yr: dt / YEAR_S,
@@ -764,6 +904,7 @@ fn evolve_from(
             }
         };
         // Accept.
+        prev_rate = Some((rate_now.mdot_g_s, model.age_s));
         model = trial;
         sys = trial_sys;
         s_prev = sys.zones.iter().map(|z| z.s).collect();
@@ -809,6 +950,13 @@ fn evolve_from(
                 reason: UnboundReason::BeyondHillRadius,
             };
         }
+        let r_bondi = bondi_radius_cm(model.m_total_g(), sys.boundary.t_eq_k);
+        if sys.boundary.r_photo_cm > c.unbound_bondi_fraction * r_bondi {
+            break StopReason::EnvelopeUnbound {
+                age_yr: model.age_s / YEAR_S,
+                reason: UnboundReason::BeyondBondiRadius,
+            };
+        }
     };
     let mut final_row = last_row;
     final_row.mass_lost_g = mass_lost;
@@ -839,38 +987,88 @@ fn emit(observer: &mut dyn Observer, c: &Controls, row: &HistoryRow, model: &Mod
     }
 }
 
+/// A step that cannot be completed although the current Ṁ would strip the envelope (down to
+/// `strip_f_env`) within this fraction of the age ends the run as
+/// [`StopReason::EnvelopeStripped`] at age + t_strip (the stripping age is then uncertain by
+/// at most this fraction of the age).
+const STRIP_EXTRAPOLATION_AGE_FRACTION: f64 = 0.05;
+
+/// Mean molecular weight of the H/He gas in the Bondi radius (molecular, solar-like).
+const BONDI_MU: f64 = 2.35;
+
+/// Bondi radius R_B = G M μ m_u / (2 k_B T) [cm] of a planet of mass `m_g` in gas at `t_k`
+/// (the sonic point of an isothermal Parker wind; Owen & Wu 2016 use R_B = G M / (2 c_s²)).
+fn bondi_radius_cm(m_g: f64, t_k: f64) -> f64 {
+    G_CGS * m_g * BONDI_MU * M_U_CGS / (2.0 * K_BOLTZMANN_CGS * t_k.max(1.0))
+}
+
+/// A redo whose change ratio stayed above this fraction of the previous redo's, although Δt
+/// was cut to less than half, is accepted (the change does not scale with Δt).
+const REDO_INSENSITIVE_FRACTION: f64 = 0.5;
+
+/// A run whose retries are exhausted within this many accepted steps of a
+/// microphysics-domain failure stops as [`StopReason::OutsideMicrophysicsDomain`].
+const DOMAIN_MEMORY_STEPS: usize = 20;
+
+/// A step that fails at Δt below this fraction of the age is not retried further (the
+/// equations are then dominated by round-off in T Δs/Δt).
+const DT_MIN_AGE_FRACTION: f64 = 1e-12;
+
+/// Bounds of the extrapolated mass-loss rate relative to the rate at the start of the step.
+const MDOT_EXTRAPOLATION_BOUNDS: (f64, f64) = (0.5, 1.5);
+
+/// The mass-loss rate averaged over a step of length `dt`, extrapolated linearly from the
+/// rate at the start of the step and its slope over the previous step (second-order
+/// Adams–Bashforth for dM/dt = −Ṁ(t): Ṁ_eff = Ṁ_n + ½ Δt dṀ/dt), kept within
+/// [`MDOT_EXTRAPOLATION_BOUNDS`] of Ṁ_n. Forward Euler (Ṁ_eff = Ṁ_n) over-removes mass while
+/// Ṁ is falling with the XUV flux (∝ t^−1.23 after saturation, Ribas et al. 2005); at the
+/// 5 % envelope-mass step limit that error moved the benchmark's stripping age by ~20 %.
+fn extrapolated_rate(mdot_now: f64, slope: f64, dt: f64) -> f64 {
+    let (lo, hi) = MDOT_EXTRAPOLATION_BOUNDS;
+    (mdot_now + 0.5 * dt * slope).clamp(lo * mdot_now, hi * mdot_now)
+}
+
 /// The largest relative change between two models, in units of the targets (1 = on target).
+///
+/// ln T is compared at equal *exterior* mass M_p − m (measured from the surface of each
+/// model), by linear interpolation in the old model. With mass loss the layers at fixed m
+/// (from the centre) decompress as the overburden is removed — a quasi-static response to
+/// the explicit Ṁ Δt, already limited by `dt_target_dm_env` — so comparing at fixed m would
+/// make the time step track the mass removed, not the thermal evolution (this held Δt near
+/// 1e6 yr for the whole mass-loss phase of the benchmark). The outermost 2 % of the
+/// envelope mass, where mass removal and remeshing act, is left out.
 fn change_ratio(c: &Controls, old: &Model, new: &Model, dm_removed: f64) -> f64 {
-    // ln T compared at equal Lagrangian mass m (measured from the centre), by linear
-    // interpolation in the old model; the outermost 2 % of the envelope mass, where mass
-    // removal and remeshing act, is left out.
-    let centres = |m: &Model| -> Vec<f64> {
-        let f = m.m_face();
-        (0..m.n()).map(|k| f[k] - 0.5 * m.dm[k]).collect()
+    // Exterior mass of each zone centre.
+    let ext = |m: &Model| -> Vec<f64> {
+        let mut q = Vec::with_capacity(m.n());
+        let mut acc = 0.0;
+        for k in 0..m.n() {
+            q.push(acc + 0.5 * m.dm[k]);
+            acc += m.dm[k];
+        }
+        q
     };
-    let mo = centres(old);
-    let mn = centres(new);
-    let m_cut = new.m_total_g() - 2e-2 * new.m_env_g();
+    let qo = ext(old);
+    let qn = ext(new);
+    let q_cut = 2e-2 * new.m_env_g();
     let mut dlnt = 0.0_f64;
-    // Both arrays decrease with k; walk from the base up.
     let no = old.n();
-    let mut j = no - 1; // old zone index with mo[j] <= m
-    for k in (0..new.n()).rev() {
-        let m = mn[k];
-        if m > m_cut {
-            break;
+    let mut j = 0usize; // old zone index with qo[j] <= q < qo[j+1]
+    for k in 0..new.n() {
+        let q = qn[k];
+        if q < q_cut {
+            continue;
         }
-        while j > 0 && mo[j - 1] <= m {
-            j -= 1;
+        while j + 1 < no && qo[j + 1] <= q {
+            j += 1;
         }
-        let t_old = if m <= mo[no - 1] {
-            old.ln_t[no - 1]
-        } else if j == 0 {
+        let t_old = if q <= qo[0] {
             old.ln_t[0]
+        } else if j + 1 >= no {
+            old.ln_t[no - 1]
         } else {
-            // mo[j] <= m < mo[j-1]
-            let w = (m - mo[j]) / (mo[j - 1] - mo[j]);
-            old.ln_t[j] + w * (old.ln_t[j - 1] - old.ln_t[j])
+            let w = (q - qo[j]) / (qo[j + 1] - qo[j]);
+            old.ln_t[j] + w * (old.ln_t[j + 1] - old.ln_t[j])
         };
         dlnt = dlnt.max((new.ln_t[k] - t_old).abs());
     }
@@ -885,6 +1083,42 @@ fn change_ratio(c: &Controls, old: &Model, new: &Model, dm_removed: f64) -> f64 
 
 type Attempt = (Model, System, usize, f64, f64);
 
+/// Why an attempted step failed.
+#[derive(Debug)]
+struct StepFailure {
+    /// Description with the numbers.
+    msg: String,
+    /// The failure was a microphysics component leaving its domain (EOS or opacity
+    /// out of its tables, or the atmosphere integration failing), not the solver.
+    domain: bool,
+}
+
+impl StepFailure {
+    fn numerical(msg: String) -> Self {
+        Self { msg, domain: false }
+    }
+
+    fn physics(what: &str, e: &PhysicsError) -> Self {
+        let domain = matches!(
+            e,
+            PhysicsError::Eos {
+                source: kelvin_api::EosError::OutOfDomain { .. },
+                ..
+            } | PhysicsError::Opacity {
+                source: kelvin_api::KapError::OutOfDomain { .. },
+                ..
+            } | PhysicsError::Boundary { .. }
+        ) || matches!(
+            e,
+            PhysicsError::BadValue { what, .. } if what.starts_with("surface luminosity L_1")
+        );
+        Self {
+            msg: format!("{what}: {e}"),
+            domain,
+        }
+    }
+}
+
 #[allow(clippy::too_many_arguments)]
 fn attempt_step(
     run: &Run<'_>,
@@ -895,7 +1129,7 @@ fn attempt_step(
     rate: EscapeRate,
     comp: &kelvin_api::Composition,
     settings: &NewtonSettings,
-) -> Result<Attempt, String> {
+) -> Result<Attempt, StepFailure> {
     let c = run.controls;
     let phys = run.phys;
     let mut trial = model.clone();
@@ -919,8 +1153,8 @@ fn attempt_step(
     let l_radio = phys
         .core
         .l_radio_erg_s(trial.m_core_g, trial.age_s)
-        .map_err(|e| e.to_string())?;
-    let fb = f_bol(phys, &run.orbit, trial.age_s).map_err(|e| e.to_string())?;
+        .map_err(|e| StepFailure::physics("core", &e))?;
+    let fb = f_bol(phys, &run.orbit, trial.age_s).map_err(|e| StepFailure::physics("host", &e))?;
     let t_base_prev = model.ln_t[model.n() - 1].exp();
     let l_scale = model.l[0]
         .abs()
@@ -947,20 +1181,47 @@ fn attempt_step(
     match solver::newton(&ctx, &mut trial, settings) {
         Ok(mut res) => {
             solver::fill_photospheres(&ctx, &trial, &mut res.system)
-                .map_err(|e| format!("photospheres: {e}"))?;
+                .map_err(|e| StepFailure::physics("photospheres", &e))?;
             let ratio = change_ratio(c, model, &trial, removed);
             Ok((trial, res.system, res.iterations, removed, ratio))
         }
-        Err(NewtonFailure::Physics(e)) => Err(format!("physics: {e}")),
-        Err(NewtonFailure::Singular(k)) => {
-            Err(format!("singular Jacobian block at zone {}", k + 1))
-        }
+        Err(NewtonFailure::Physics(e)) => Err(StepFailure::physics("physics", &e)),
+        Err(NewtonFailure::Singular(k)) => Err(StepFailure::numerical(format!(
+            "singular Jacobian block at zone {}",
+            k + 1
+        ))),
         Err(NewtonFailure::NotConverged {
             residual,
             correction,
-        }) => Err(format!(
+        }) => Err(StepFailure::numerical(format!(
             "Newton not converged (residual {residual:.3e}, correction {correction:.3e})"
+        ))),
+        Err(NewtonFailure::NonFinite) => Err(StepFailure::numerical(
+            "non-finite Newton correction".into(),
         )),
-        Err(NewtonFailure::NonFinite) => Err("non-finite Newton correction".into()),
+        Err(NewtonFailure::SurfaceLuminosityToZero { residual }) => Err(StepFailure {
+            msg: format!(
+                "outer boundary: the envelope needs net inward heating through its surface \
+                 (Newton drives L_1 to <= 0, residual {residual:.3e}); the atmosphere \
+                 T_int^4 = L/(4 pi sigma R^2) requires L_1 > 0"
+            ),
+            domain: true,
+        }),
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn extrapolated_rate_is_linear_and_bounded() {
+        // Constant rate: unchanged.
+        assert_eq!(extrapolated_rate(2.0, 0.0, 10.0), 2.0);
+        // Linear: Ṁ_n + ½ Δt dṀ/dt, the mean of a linear Ṁ(t) over the step.
+        assert!((extrapolated_rate(2.0, -0.01, 10.0) - 1.95).abs() < 1e-12);
+        // Bounded by [0.5, 1.5] Ṁ_n.
+        assert_eq!(extrapolated_rate(2.0, -1.0, 10.0), 1.0);
+        assert_eq!(extrapolated_rate(2.0, 1.0, 10.0), 3.0);
     }
 }

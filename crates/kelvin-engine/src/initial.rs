@@ -45,6 +45,11 @@ pub struct Setup<'a> {
     pub r_max_cm: f64,
     /// Controls.
     pub controls: &'a Controls,
+    /// Records the first microphysics error met by a trial integration of the initial-model
+    /// search (a trial that fails counts as "no envelope at this radius"; if no model is
+    /// found, this tells a table edge from a physically unbound envelope). `None` to not
+    /// record.
+    pub domain_log: Option<&'a std::cell::RefCell<Option<String>>>,
 }
 
 /// ln T on the adiabat s(ln P, ln T) = s at ln P, by Newton in ln T (c_p > 0).
@@ -131,23 +136,45 @@ fn shoot(set: &Setup<'_>, r_surf: f64, l: f64, s_c: f64, keep: bool) -> Result<S
     };
     let bnd = solver::eval_boundary(&ctx, l, r_surf, m_p)?;
     let ln_t_b = bnd.ln_t;
-    let mut ln_t_ad = ln_t_on_adiabat(set.phys, set.comp, bnd.ln_p, s_c, ln_t_b)?;
-    let mut l_rcb = f64::NAN;
-    // T(P) = max(T_b, T_ad(P)); returns (ln T, ln ρ). The guess carries the last adiabat
-    // point (ln P, ln T, ∇_ad) for a first-order extrapolation.
-    let state_at = |ln_p: f64, g: &mut (f64, f64, f64)| -> Result<(f64, f64), PhysicsError> {
-        let guess = g.1 + g.2 * (ln_p - g.0);
-        let st = adiabat_state(set.phys, set.comp, ln_p, s_c, guess)?;
-        *g = (ln_p, st.ln_t, st.grad_ad.val.clamp(0.0, 1.0));
-        if st.ln_t >= ln_t_b {
-            return Ok((st.ln_t, st.ln_rho.val));
-        }
+    // The isothermal layer T = T_b at ln P: (ln ρ, s).
+    let isothermal = |ln_p: f64| -> Result<(f64, f64), PhysicsError> {
         let st = set
             .phys
             .eos
             .eval_pt(set.comp, ln_p, ln_t_b)
             .map_err(|source| PhysicsError::Eos { zone: 0, source })?;
-        Ok((ln_t_b, st.ln_rho.val))
+        Ok((st.ln_rho.val, st.s.val))
+    };
+    // ln T on the adiabat at ln P, or, when the adiabat cannot be evaluated there (it runs
+    // below the EOS tables, e.g. a cold adiabat at the low boundary pressure) but is
+    // certainly colder than T_b (s(P, T_b) > s_c, s increasing with T), a marker one e-fold
+    // below T_b: the guess then follows the isothermal layer, which does not need it.
+    let adiabat_or_colder = |ln_p: f64, guess: f64| -> Result<(f64, f64), PhysicsError> {
+        match adiabat_state(set.phys, set.comp, ln_p, s_c, guess) {
+            Ok(st) => Ok((st.ln_t, st.grad_ad.val.clamp(0.0, 1.0))),
+            Err(e) => match isothermal(ln_p) {
+                Ok((_, s_b)) if s_b > s_c => Ok((ln_t_b - 1.0, 0.0)),
+                _ => Err(e),
+            },
+        }
+    };
+    let mut ln_t_ad = adiabat_or_colder(bnd.ln_p, ln_t_b)?.0;
+    let mut l_rcb = f64::NAN;
+    // T(P) = max(T_b, T_ad(P)); returns (ln T, ln ρ). The guess carries the last adiabat
+    // point (ln P, ln T, ∇_ad) for a first-order extrapolation.
+    let state_at = |ln_p: f64, g: &mut (f64, f64, f64)| -> Result<(f64, f64), PhysicsError> {
+        let guess = g.1 + g.2 * (ln_p - g.0);
+        let (lt, gad) = adiabat_or_colder(ln_p, guess)?;
+        *g = (ln_p, lt, gad);
+        if lt >= ln_t_b {
+            let st = set
+                .phys
+                .eos
+                .eval_pt(set.comp, ln_p, lt)
+                .map_err(|source| PhysicsError::Eos { zone: 0, source })?;
+            return Ok((lt, st.ln_rho.val));
+        }
+        Ok((ln_t_b, isothermal(ln_p)?.0))
     };
     let deriv = |ln_p: f64, m: f64, r: f64, ln_rho: f64| -> (f64, f64) {
         let p = ln_p.exp();
@@ -298,7 +325,21 @@ fn find_radius(
             }
             Ok(_) => ln_lo = x,
             // A physics failure at a trial radius (e.g. out of the tables) counts as "no".
-            Err(_) => ln_lo = x,
+            Err(e) => {
+                if let Some(log) = set.domain_log {
+                    let mut first = log.borrow_mut();
+                    if first.is_none() {
+                        *first = Some(format!(
+                            "trial envelope at s = {:.3} k_B/baryon, R = {:.4e} cm, \
+                             F_bol = {:.4e} erg/cm2/s: {e}",
+                            s_c / S_UNIT,
+                            x.exp(),
+                            set.f_bol
+                        ));
+                    }
+                }
+                ln_lo = x
+            }
         }
         x += step;
     }
@@ -545,4 +586,137 @@ pub fn hottest_bound(
         }
     }
     Ok(best)
+}
+
+/// The Roche-lobe radius of the planet as a fraction of its Hill radius, from Eggleton
+/// (1983, ApJ 268, 368), Eq. (2): r_L / a = 0.49 q^{2/3} / (0.6 q^{2/3} + ln(1 + q^{1/3})),
+/// with q = M_p / M_* and R_Hill = a (q/3)^{1/3}. About 0.70 for q ≪ 1.
+pub fn roche_lobe_hill_fraction(q: f64) -> f64 {
+    let q13 = q.cbrt();
+    let q23 = q13 * q13;
+    let r_l = 0.49 * q23 / (0.6 * q23 + q13.ln_1p());
+    r_l / (q / 3.0).cbrt()
+}
+
+/// Re-solves the static problem at base entropy `s_kb` [k_B/baryon] and the irradiation of
+/// `set`, starting from an existing model (a continuation step; ENGINE.md "Initial model":
+/// build the model by relaxation from a cooler one).
+pub fn relax_static(
+    set: &Setup<'_>,
+    start: &Model,
+    s_kb: f64,
+) -> Result<StaticModel, StaticFailure> {
+    let mut model = start.clone();
+    let ctx = Context {
+        phys: set.phys,
+        comp: set.comp,
+        age_s: 0.0,
+        f_bol: set.f_bol,
+        albedo: set.albedo,
+        l_scale: model.l[0].abs().max(1e15),
+        mode: Mode::StaticEntropy(s_kb * S_UNIT),
+        boundary_guess: None,
+    };
+    match solver::newton(&ctx, &mut model, &static_settings(set.controls)) {
+        Ok(mut res) => {
+            solver::fill_photospheres(&ctx, &model, &mut res.system)
+                .map_err(StaticFailure::Physics)?;
+            Ok(StaticModel {
+                model,
+                system: res.system,
+                iterations: res.iterations,
+            })
+        }
+        Err(e) => Err(StaticFailure::NotConverged {
+            s_kb,
+            reason: format!("{e:?}"),
+        }),
+    }
+}
+
+/// Largest factor in bolometric flux of one continuation step of [`continue_in_flux`].
+const FLUX_CONTINUATION_MAX_FACTOR: f64 = 3.0;
+/// Smallest factor in flux of one continuation step before the entropy is lowered.
+const FLUX_CONTINUATION_MIN_FACTOR: f64 = 1.02;
+/// Entropy decrement [k_B/baryon] of the continuation when a flux step fails or the model
+/// continued to the target flux is larger than the bound-model radius cap.
+const ENTROPY_CONTINUATION_STEP_KB: f64 = 0.25;
+
+/// Fallback for a planet whose static model cannot be *found* by shooting at its own
+/// irradiation (the isothermal-over-adiabat guess of [`static_model_at_entropy`] fails when
+/// the outer radiative zone is thick): the hottest bound model at a lower flux (F/10,
+/// F/100, … down to `f_min`), continued in flux at fixed entropy to the planet's flux by
+/// static Newton solves ([`relax_static`]), then lowered in entropy by continuation until
+/// its τ = 2/3 radius is below the cap `set.r_max_cm`. `Ok(None)` when this fails too.
+pub fn continue_in_flux(
+    set: &Setup<'_>,
+    s_lo: f64,
+    s_hi: f64,
+    f_min: f64,
+) -> Result<Option<(f64, StaticModel)>, EngineError> {
+    let target = set.f_bol;
+    let mut f_start = target / 10.0;
+    let mut start = None;
+    while f_start >= f_min {
+        // Trials at a lower flux say nothing about the planet's own irradiation: do not
+        // log their microphysics errors.
+        let low = Setup {
+            f_bol: f_start,
+            domain_log: None,
+            ..*set
+        };
+        if let Ok(x) = hottest_bound(&low, s_lo, s_hi, set.controls.initial_s_tolerance_kb) {
+            start = Some(x);
+            break;
+        }
+        f_start /= 10.0;
+    }
+    let Some((mut s_kb, mut sm)) = start else {
+        return Ok(None);
+    };
+    // Continue in flux at fixed entropy.
+    let mut f = f_start;
+    let mut factor = FLUX_CONTINUATION_MAX_FACTOR;
+    while f < target {
+        let f_next = (f * factor).min(target);
+        let step = Setup {
+            f_bol: f_next,
+            ..*set
+        };
+        match relax_static(&step, &sm.model, s_kb) {
+            Ok(next) => {
+                sm = next;
+                f = f_next;
+                factor = (factor * 1.5).min(FLUX_CONTINUATION_MAX_FACTOR);
+            }
+            Err(_) => {
+                factor = factor.sqrt();
+                if factor < FLUX_CONTINUATION_MIN_FACTOR {
+                    // Try a colder envelope at the flux reached so far.
+                    s_kb -= ENTROPY_CONTINUATION_STEP_KB;
+                    if s_kb < s_lo {
+                        return Ok(None);
+                    }
+                    let here = Setup { f_bol: f, ..*set };
+                    match relax_static(&here, &sm.model, s_kb) {
+                        Ok(next) => sm = next,
+                        Err(_) => return Ok(None),
+                    }
+                    factor = FLUX_CONTINUATION_MAX_FACTOR;
+                }
+            }
+        }
+    }
+    // Lower the entropy until the model is within the radius cap.
+    while photo_radius(&sm) >= set.r_max_cm {
+        s_kb -= ENTROPY_CONTINUATION_STEP_KB;
+        if s_kb < s_lo {
+            return Ok(None);
+        }
+        match relax_static(set, &sm.model, s_kb) {
+            Ok(next) => sm = next,
+            Err(_) => return Ok(None),
+        }
+    }
+    Ok(Some((s_kb, sm)))
 }

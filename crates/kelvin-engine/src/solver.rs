@@ -183,7 +183,18 @@ pub struct System {
     pub boundary: Boundary,
     /// L_core at this state [erg s⁻¹] (0 in static modes).
     pub l_core: f64,
+    /// Round-off floor of each zone's energy residual (row 1), in the residual's units:
+    /// [`ENERGY_FLOOR_ULPS`] · ε · (|L_k| + |L_{k+1}| + dm T (|s| + |∂s/∂ln T| |ln T| +
+    /// |∂s/∂ln P| |ln P|)/Δt [+ c_v M_core T |ln T|/Δt at the base]) / L_s. At small Δt the
+    /// backward-Euler energy row is a small difference of terms ∝ 1/Δt, and no iterate can
+    /// bring it below this; Newton's convergence test discounts it (empty in static modes).
+    pub e_floor: Vec<f64>,
 }
+
+/// Multiple of the double-precision ε in the energy-row round-off floor
+/// ([`System::e_floor`]): the row sums a handful of terms, each evaluated through table
+/// interpolation that loses a few bits.
+pub const ENERGY_FLOOR_ULPS: f64 = 64.0;
 
 /// Evaluates the outer boundary for a model state.
 pub fn eval_boundary(
@@ -302,6 +313,7 @@ pub fn assemble(ctx: &Context<'_>, model: &Model, jac: bool) -> Result<System, P
     let mut faces = vec![FaceTransport::default(); n];
     let ln_rc = model.r_core_cm.ln();
     let mut l_core = 0.0;
+    let mut e_floor = Vec::new();
 
     for k in 0..n {
         let z = &zones[k];
@@ -343,6 +355,17 @@ pub fn assemble(ctx: &Context<'_>, model: &Model, jac: bool) -> Result<System, P
                 };
                 let ds = z.s - s_prev[k];
                 f[k][1] = (model.l[k] - l_below + dm * t * ds / dt_s) / ls;
+                let mut big = model.l[k].abs()
+                    + l_below.abs()
+                    + dm * t
+                        * (z.s.abs()
+                            + z.ds_dlnt.abs() * model.ln_t[k].abs()
+                            + z.ds_dlnp.abs() * model.ln_p[k].abs())
+                        / dt_s;
+                if k + 1 == n {
+                    big += cv_mcore * t * (1.0 + model.ln_t[k].abs()) / dt_s;
+                }
+                e_floor.push(ENERGY_FLOOR_ULPS * f64::EPSILON * big / ls);
                 if jac {
                     b[k][1][1] = 1.0;
                     if k + 1 < n {
@@ -431,26 +454,25 @@ pub fn assemble(ctx: &Context<'_>, model: &Model, jac: bool) -> Result<System, P
             let gad = 0.5 * (zu.grad_ad + z.grad_ad);
             let dlnp = model.ln_p[k - 1] - model.ln_p[k];
             let convective = grad_rad > gad;
-            // Partials of ∇ with respect to (ln P_{k−1}, ln T_{k−1}, ln P_k, ln T_k, L_k/L_s).
-            let (grad, g_pu, g_tu, g_p, g_t, g_l) = if convective {
-                (
-                    gad,
-                    0.5 * zu.dgad_dlnp,
-                    0.5 * zu.dgad_dlnt,
-                    0.5 * z.dgad_dlnp,
-                    0.5 * z.dgad_dlnt,
-                    0.0,
-                )
-            } else {
-                (
-                    grad_rad,
-                    grad_rad * 0.5 * (zu.dlnk_dlnp + 1.0),
-                    grad_rad * 0.5 * (zu.dlnk_dlnt - 4.0),
-                    grad_rad * 0.5 * (z.dlnk_dlnp + 1.0),
-                    grad_rad * 0.5 * (z.dlnk_dlnt - 4.0),
-                    c_rad * ls,
-                )
-            };
+            // Partials of ∇ with respect to (ln P_{k−1}, ln T_{k−1}, ln P_k, ln T_k, L_k/L_s):
+            // of ∇_ad …
+            let p_ad = [
+                0.5 * zu.dgad_dlnp,
+                0.5 * zu.dgad_dlnt,
+                0.5 * z.dgad_dlnp,
+                0.5 * z.dgad_dlnt,
+                0.0,
+            ];
+            // … and of ∇_rad (KWW eq. 5.28: ∇_rad ∝ κ L P / (m T⁴)).
+            let p_rad = [
+                grad_rad * 0.5 * (zu.dlnk_dlnp + 1.0),
+                grad_rad * 0.5 * (zu.dlnk_dlnt - 4.0),
+                grad_rad * 0.5 * (z.dlnk_dlnp + 1.0),
+                grad_rad * 0.5 * (z.dlnk_dlnt - 4.0),
+                c_rad * ls,
+            ];
+            let (grad, dg) = schwarzschild_gradient(grad_rad, gad, &p_rad, &p_ad);
+            let [g_pu, g_tu, g_p, g_t, g_l] = dg;
             f[k][3] = model.ln_t[k - 1] - model.ln_t[k] - grad * dlnp;
             if jac {
                 a[k][3][3] = 1.0 - g_tu * dlnp;
@@ -476,7 +498,95 @@ pub fn assemble(ctx: &Context<'_>, model: &Model, jac: bool) -> Result<System, P
         faces,
         boundary: bnd,
         l_core,
+        e_floor,
     })
+}
+
+/// Largest fractional decrease of the surface luminosity L_1 in one Newton iteration (the
+/// correction vector is scaled down to respect it; the outer boundary needs L_1 > 0).
+pub const SURFACE_L_MAX_DROP: f64 = 0.9;
+
+/// A Newton iteration whose residual is above this fraction of the previous one made no
+/// progress (see the step-length control in [`newton`]).
+pub const NEWTON_NO_PROGRESS: f64 = 0.9;
+/// Smallest step-length factor of the Newton step-length control.
+pub const NEWTON_MIN_TRUST: f64 = 1.0 / 64.0;
+
+/// Consecutive Newton iterations with the L_1 limiter ([`SURFACE_L_MAX_DROP`]) active after
+/// which the solve gives up as [`NewtonFailure::SurfaceLuminosityToZero`].
+pub const SURFACE_L_CAPPED_ITERATIONS: usize = 4;
+
+/// A Newton iterate whose scaled residual is below this fraction of `tol_residual` and no
+/// longer decreasing is accepted whatever the size of the correction (see [`newton`]).
+pub const STALLED_RESIDUAL_FRACTION: f64 = 0.1;
+
+/// The largest residual, with each energy row's round-off floor ([`System::e_floor`])
+/// subtracted from its magnitude.
+pub fn scaled_residual(sys: &System) -> f64 {
+    let mut res = 0.0_f64;
+    for (k, r) in sys.f.iter().enumerate() {
+        let floor = sys.e_floor.get(k).copied().unwrap_or(0.0);
+        for (i, x) in r.iter().enumerate() {
+            let v = if i == 1 {
+                (x.abs() - floor).max(0.0)
+            } else {
+                x.abs()
+            };
+            if v.is_nan() {
+                return f64::NAN;
+            }
+            res = res.max(v);
+        }
+    }
+    res
+}
+
+/// Half-width in ln(∇_rad/∇_ad) of the C¹ blend of the Schwarzschild gradient
+/// ∇ = min(∇_rad, ∇_ad) (see [`schwarzschild_gradient`]): 0.05, i.e. ∇_rad within ±5 % of
+/// ∇_ad. Inside the band ∇ lies below the hard minimum by at most a factor e^{−δ/4}
+/// (−1.2 %).
+pub const GRAD_BLEND_HALF_WIDTH: f64 = 0.05;
+
+/// The Schwarzschild temperature gradient ∇ = min(∇_rad, ∇_ad) (KWW 2012, §6.1), made C¹
+/// by a quadratic blend over |x| < δ, x = ln(∇_rad/∇_ad), δ = [`GRAD_BLEND_HALF_WIDTH`]:
+///
+/// ln ∇ = ln ∇_ad + g(x), g(x) = x (x ≤ −δ), −(x − δ)²/(4δ) (|x| < δ), 0 (x ≥ δ),
+///
+/// so that g and g′ are continuous. A hard minimum makes the transport rows of the faces at
+/// the radiative–convective boundary jump between two Jacobians, and Newton then cycles
+/// (the RCB moves by one face per iteration). `p_rad` and `p_ad` are the partials of ∇_rad
+/// and ∇_ad with respect to the five unknowns of the row; returns ∇ and its partials.
+/// Where ∇_rad ≤ 0 (L ≤ 0) or ∇_ad ≤ 0 the hard minimum is used.
+pub fn schwarzschild_gradient(
+    grad_rad: f64,
+    grad_ad: f64,
+    p_rad: &[f64; 5],
+    p_ad: &[f64; 5],
+) -> (f64, [f64; 5]) {
+    let d = GRAD_BLEND_HALF_WIDTH;
+    if !(grad_rad > 0.0 && grad_ad > 0.0) || d <= 0.0 {
+        return if grad_rad > grad_ad {
+            (grad_ad, *p_ad)
+        } else {
+            (grad_rad, *p_rad)
+        };
+    }
+    let x = (grad_rad / grad_ad).ln();
+    if x <= -d {
+        return (grad_rad, *p_rad);
+    }
+    if x >= d {
+        return (grad_ad, *p_ad);
+    }
+    let g = -(x - d).powi(2) / (4.0 * d);
+    let dg_dx = -(x - d) / (2.0 * d);
+    let grad = grad_ad * g.exp();
+    let mut out = [0.0; 5];
+    for i in 0..5 {
+        // d ln ∇ = (1 − g′) d ln ∇_ad + g′ d ln ∇_rad.
+        out[i] = grad * ((1.0 - dg_dx) * p_ad[i] / grad_ad + dg_dx * p_rad[i] / grad_rad);
+    }
+    (grad, out)
 }
 
 /// Why a Newton solve did not converge.
@@ -495,6 +605,14 @@ pub enum NewtonFailure {
     },
     /// A non-finite correction.
     NonFinite,
+    /// Newton drove the surface luminosity L_1 towards zero or below for
+    /// [`SURFACE_L_CAPPED_ITERATIONS`] iterations in a row: the envelope needs net inward
+    /// heating through its surface, which the outer boundary (T_int⁴ = L/(4πσR²) ≥ 0)
+    /// cannot represent.
+    SurfaceLuminosityToZero {
+        /// Largest residual at the last iteration.
+        residual: f64,
+    },
 }
 
 /// Result of a converged Newton solve.
@@ -529,13 +647,12 @@ pub fn newton(
     let ls = ctx.l_scale;
     let mut last_corr = f64::INFINITY;
     let mut last_res = f64::INFINITY;
+    let mut prev_res = f64::INFINITY;
+    let mut trust: f64 = 1.0;
+    let mut l0_capped = 0usize;
     for iter in 0..=set.max_iterations {
         let sys = assemble(ctx, model, true).map_err(NewtonFailure::Physics)?;
-        let res = sys
-            .f
-            .iter()
-            .flat_map(|r| r.iter())
-            .fold(0.0_f64, |m, x| m.max(x.abs()));
+        let res = scaled_residual(&sys);
         if !res.is_finite() {
             return Err(NewtonFailure::NonFinite);
         }
@@ -546,9 +663,16 @@ pub fn newton(
             && res < set.tol_residual.sqrt()
             && last_corr < set.tol_correction.sqrt()
             && res > 0.5 * last_res;
+        // Or the residual is a decade below its tolerance and full Newton corrections no
+        // longer reduce it: the corrections then move along a near-null direction of the
+        // Jacobian (L in a nearly isothermal radiative layer, where ∇_rad ≪ ∇_ad and L
+        // hardly changes any residual) and every iterate satisfies the equations.
+        let stalled =
+            iter >= 2 && res < STALLED_RESIDUAL_FRACTION * set.tol_residual && res > 0.1 * last_res;
         if (res < set.tol_residual && last_corr < set.tol_correction.sqrt())
             || (last_corr < set.tol_correction && res < set.tol_residual.sqrt())
             || floor
+            || stalled
         {
             return Ok(NewtonResult {
                 iterations: iter,
@@ -563,7 +687,19 @@ pub fn newton(
         blocktri::solve(&sys.a, &sys.b, &sys.c, &mut d).map_err(NewtonFailure::Singular)?;
         // Damping: keep every log correction within max_dln, and L changes within half of
         // max(|L|, L_s).
-        let mut alpha: f64 = 1.0;
+        // Step-length control: a correction that did not reduce the residual halves the
+        // length of the next one (down to NEWTON_MIN_TRUST); progress restores it. This
+        // breaks the two-cycles Newton falls into where ∇_ad changes steeply with T (the
+        // SCvH95 H2 dissociation / PPT region near log T ≈ 4.3, log P ≈ 11.9).
+        if iter > 0 {
+            trust = if res > NEWTON_NO_PROGRESS * prev_res {
+                (0.5 * trust).max(NEWTON_MIN_TRUST)
+            } else {
+                (2.0 * trust).min(1.0)
+            };
+        }
+        prev_res = res;
+        let mut alpha: f64 = trust;
         let mut corr = 0.0_f64;
         for k in 0..n {
             for (i, dv) in d[k].iter().enumerate() {
@@ -586,6 +722,18 @@ pub fn newton(
                 }
             }
         }
+        // The atmosphere needs L_1 > 0: let one iteration lower L_1 by at most a factor
+        // 1/(1 − SURFACE_L_MAX_DROP).
+        let dl0 = d[0][1] * ls;
+        if dl0 < 0.0 && model.l[0] > 0.0 && alpha * dl0 < -SURFACE_L_MAX_DROP * model.l[0] {
+            alpha = SURFACE_L_MAX_DROP * model.l[0] / -dl0;
+            l0_capped += 1;
+            if l0_capped >= SURFACE_L_CAPPED_ITERATIONS {
+                return Err(NewtonFailure::SurfaceLuminosityToZero { residual: res });
+            }
+        } else {
+            l0_capped = 0;
+        }
         for k in 0..n {
             model.ln_r[k] += alpha * d[k][0];
             model.l[k] += alpha * d[k][1] * ls;
@@ -605,4 +753,59 @@ pub fn newton(
         residual: last_res,
         correction: last_corr,
     })
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    /// ∇ as a function of x = ln(∇_rad/∇_ad) at ∇_ad = 0.3, with ∂∇/∂(ln ∇_rad).
+    fn grad_of(x: f64) -> (f64, f64) {
+        let gad = 0.3;
+        let grad_rad = gad * x.exp();
+        // Unknown 0 moves ln ∇_rad only: p_rad = ∇_rad, p_ad = 0.
+        let (g, d) = schwarzschild_gradient(grad_rad, gad, &[grad_rad, 0., 0., 0., 0.], &[0.0; 5]);
+        (g, d[0])
+    }
+
+    #[test]
+    fn blended_gradient_is_the_schwarzschild_minimum_outside_the_band() {
+        let d = GRAD_BLEND_HALF_WIDTH;
+        for x in [-1.0, -2.0 * d, -d - 1e-9] {
+            let (g, _) = grad_of(x);
+            assert!((g - 0.3 * x.exp()).abs() < 1e-15, "x = {x}");
+        }
+        for x in [d + 1e-9, 2.0 * d, 1.0] {
+            assert_eq!(grad_of(x).0, 0.3, "x = {x}");
+        }
+        // Inside the band it never exceeds the hard minimum and stays within e^(−δ/4) of it.
+        for i in 0..=100 {
+            let x = -d + 2.0 * d * i as f64 / 100.0;
+            let (g, _) = grad_of(x);
+            let hard = 0.3 * x.exp().min(1.0);
+            assert!(g <= hard * (1.0 + 1e-12) && g >= hard * (-d / 4.0).exp() * (1.0 - 1e-12));
+        }
+    }
+
+    #[test]
+    fn blended_gradient_is_c1_and_its_partials_match_differences() {
+        let d = GRAD_BLEND_HALF_WIDTH;
+        // Continuity of value and slope at the band edges.
+        for edge in [-d, d] {
+            let (a, da) = grad_of(edge - 1e-10);
+            let (b, db) = grad_of(edge + 1e-10);
+            assert!((a - b).abs() < 1e-9, "value jumps at {edge}");
+            assert!(
+                (da - db).abs() < 1e-6,
+                "slope jumps at {edge}: {da} vs {db}"
+            );
+        }
+        // Partials against central differences in ln ∇_rad inside the band.
+        for x in [-0.8 * d, -0.3 * d, 0.0, 0.4 * d, 0.9 * d] {
+            let h = 1e-6;
+            let fd = (grad_of(x + h).0 - grad_of(x - h).0) / (2.0 * h);
+            let an = grad_of(x).1;
+            assert!((fd - an).abs() < 1e-8, "x = {x}: {an} vs {fd}");
+        }
+    }
 }

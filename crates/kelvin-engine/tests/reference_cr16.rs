@@ -72,7 +72,8 @@ fn table2_cells_at_0p1_and_10_fearth_within_5_percent() {
 
 #[test]
 #[ignore = "known discrepancy: kelvin is +7.3 % above CR16 Table 2 at 1000 F⊕ (5.5 M⊕, 1 %); \
-            see the engine report"]
+            insensitive to zoning and initial entropy, sensitive to the Guillot (2010) κ_v \
+            and the albedo (examples/table2_probe.rs; see the engine report)"]
 fn table2_cell_at_1000_fearth_within_5_percent() {
     check_table2_cells(&[(1000.0, 5.5, 0.01)]);
 }
@@ -127,4 +128,39 @@ fn ten_gyr_radius_is_converged_in_time_step_and_zoning() {
         100.0 * rel
     );
     assert!(rel.abs() < 0.005);
+}
+
+#[test]
+fn stripping_age_with_mass_loss_is_converged_in_time_step() {
+    // The benchmark planet (5 M⊕, f_env 2 %, 0.1 AU, mass loss on) loses its envelope before
+    // 10 Gyr. Halving every time-step target (including the 5 % envelope-mass limit per
+    // step) must move the stripping age by less than 5 % (forward-Euler Ṁ moved it by 12 %
+    // per halving before the second-order rate extrapolation).
+    let run = |controls: &Controls| -> (f64, usize) {
+        let spec = PlanetSpec::default();
+        let phys = tables().physics_for(&spec).unwrap();
+        let s = evolve(&spec, &phys, controls, &mut NullObserver).unwrap();
+        match s.stop {
+            StopReason::EnvelopeStripped { age_yr } => (age_yr, s.steps),
+            other => panic!("expected stripping, got {other:?}"),
+        }
+    };
+    let base = Controls::default();
+    let fine = Controls {
+        dt_target_dln_t: 0.5 * base.dt_target_dln_t,
+        dt_target_dln_r: 0.5 * base.dt_target_dln_r,
+        dt_target_dl: 0.5 * base.dt_target_dl,
+        dt_target_dm_env: 0.5 * base.dt_target_dm_env,
+        dt_max_age_fraction: 0.5 * base.dt_max_age_fraction,
+        ..base.clone()
+    };
+    let (a1, n1) = run(&base);
+    let (a2, n2) = run(&fine);
+    let rel = a1 / a2 - 1.0;
+    println!(
+        "stripping age: {a1:.4e} yr ({n1} steps) vs {a2:.4e} yr ({n2} steps): {:+.2} %",
+        100.0 * rel
+    );
+    assert!(n1 <= 500, "benchmark track took {n1} steps (target <= 500)");
+    assert!(rel.abs() < 0.05);
 }

@@ -29,6 +29,7 @@ fn setup_static(phys: &Physics, comp: &Composition, controls: &Controls, s_kb: f
         r_hill_cm: 1e11,
         r_max_cm: 1e11,
         controls,
+        domain_log: None,
     };
     static_model_at_entropy(&set, s_kb).unwrap()
 }
