@@ -272,6 +272,59 @@ struct JointTable {
     grid: MultiGrid<NCH2, NCHD2>,
 }
 
+/// How many isotherms (0.08 dex each) below its coolest tabulated node a pressure row is
+/// extended by linear extrapolation in log T ([`extend_cold_dense`]).
+pub const COLD_DENSE_EXTENSION_ISOTHERMS: usize = 4;
+
+/// Rows above this log P [dyn cm⁻²] are extended by [`extend_cold_dense`]: the ceiling of the
+/// SCvH isotherms 2.90 ≤ log T ≤ 3.54.
+pub const COLD_DENSE_MIN_LOG10_P: f64 = 11.41;
+
+/// Fills the ragged high-pressure edge of the SCvH tables toward lower temperature.
+///
+/// The SCvH95 isotherms up to log T = 3.54 stop at log P = 11.4 while the one at 3.62 reaches
+/// 13.6 (their Fig. 18–20: the cold dense fluid is not tabulated), so a cooling sub-Neptune
+/// whose envelope base sits above 2.5 × 10¹¹ dyn cm⁻² falls off the table once its base drops
+/// below ≈ 4200 K. For each pressure row, every missing node within `max_steps` isotherms
+/// below the coolest tabulated one gets each field extrapolated linearly in log T from the
+/// two nearest tabulated isotherms at that pressure: v_i = 2 v_{i+1} − v_{i+2}. Over ≤ 0.32
+/// dex in T the extrapolated log ρ changes by ≲ 0.03 dex (|∂ log ρ / ∂ log T|_P ≲ 0.1 in this
+/// dense molecular fluid). This is an extension of the tables, not SCvH data; a documented
+/// choice (docs/decisions.md), and points beyond it stay out of domain.
+fn extend_cold_dense(
+    y: &[f64],
+    nx: usize,
+    fields: &mut [Vec<f64>],
+    du_dt: &mut [f64],
+    du_dp: &mut [f64],
+    max_steps: usize,
+) {
+    let raw = [F_LRHO, F_LS, F_LU, F_DST, F_DSP, F_A, F_E, F_DRT, F_DRP];
+    let ny = y.len();
+    // Only the rows above the low-temperature isotherms' common ceiling (log P = 11.4): the
+    // gap below log T = 3.62 that envelope bases reach. The ragged edge at log T < 2.9 stays.
+    for j in (0..ny).filter(|&j| y[j] > COLD_DENSE_MIN_LOG10_P) {
+        // Coolest isotherm with a node at this pressure whose next-hotter node exists too.
+        let Some(i0) = (0..nx.saturating_sub(1)).find(|&i| {
+            !fields[F_LRHO][i * ny + j].is_nan() && !fields[F_LRHO][(i + 1) * ny + j].is_nan()
+        }) else {
+            continue;
+        };
+        for step in 1..=max_steps.min(i0) {
+            let i = i0 - step;
+            let (n, n1, n2) = (i * ny + j, (i + 1) * ny + j, (i + 2) * ny + j);
+            if !fields[F_LRHO][n].is_nan() {
+                break;
+            }
+            for &f in &raw {
+                fields[f][n] = 2.0 * fields[f][n1] - fields[f][n2];
+            }
+            du_dt[n] = 2.0 * du_dt[n1] - du_dt[n2];
+            du_dp[n] = 2.0 * du_dp[n1] - du_dp[n2];
+        }
+    }
+}
+
 /// The fields of one species at the grid nodes, before the interpolant is built.
 struct SpeciesFields {
     name: &'static str,
@@ -326,6 +379,14 @@ impl SpeciesFields {
                 du_dp[n] = (ts * r[COL_DS_DP] + p_rho * r[COL_DRHO_DP]) / u;
             }
         }
+        extend_cold_dense(
+            &y,
+            nx,
+            &mut fields,
+            &mut du_dt,
+            &mut du_dp,
+            COLD_DENSE_EXTENSION_ISOTHERMS,
+        );
         // The concentrations have no derivative columns: their node slopes (the same ones the
         // interpolant of a, e uses) become fields of their own, so the response functions get
         // C¹ mixing-entropy derivatives.

@@ -267,3 +267,27 @@ fn blend_band_is_continuous_at_its_edges() {
         assert!((a.grad_ad.val - b.grad_ad.val).abs() < 1e-6);
     }
 }
+
+/// The cold dense extension (`extend_cold_dense`): below log T = 3.62 and above log P = 11.4
+/// SCvH95 tabulate nothing; kelvin extends each pressure row by four isotherms (to log T 3.30).
+/// In this dense molecular fluid the density barely depends on T at fixed P
+/// (|∂ log ρ/∂ log T|_P ≲ 0.1 at the coolest tabulated nodes), so over 0.31 dex log ρ must stay
+/// within 0.05 dex of the tabulated node, the state must be thermodynamically sane, and one step
+/// beyond the extension must still be out of domain.
+#[test]
+fn cold_dense_extension_is_sane_and_bounded() {
+    let eos = Scvh95::new().unwrap();
+    let h = Composition {
+        x: 1.0,
+        y: 0.0,
+        z: 0.0,
+    };
+    let ln10 = std::f64::consts::LN_10;
+    let tab = eos.eval_pt(&h, 12.0 * ln10, 3.62 * ln10).unwrap();
+    let ext = eos.eval_pt(&h, 12.0 * ln10, 3.31 * ln10).unwrap();
+    let d = (ext.ln_rho.val - tab.ln_rho.val) / ln10;
+    assert!(d.abs() < 0.05, "log rho moved by {d} dex");
+    assert!(ext.cp > ext.cv && ext.cv > 0.0);
+    assert!(ext.grad_ad.val > 0.0 && ext.grad_ad.val < 1.0);
+    assert!(eos.eval_pt(&h, 12.0 * ln10, 3.20 * ln10).is_err());
+}
