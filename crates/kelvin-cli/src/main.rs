@@ -10,7 +10,11 @@ mod cmd_reproduce;
 
 /// kelvin — evolution of planets with H/He envelopes (Henyey solver; Chen & Rogers 2016).
 #[derive(Parser)]
-#[command(name = "kelvin", version, about, long_about = None)]
+#[command(
+    name = "kelvin",
+    version,
+    about = "kelvin: evolution of planets with H/He envelopes (Henyey solver; reproduces Chen & Rogers 2016)"
+)]
 struct Cli {
     #[command(subcommand)]
     command: Command,
