@@ -10,8 +10,6 @@ use crate::config::{Config, CoreChoice};
 use crate::gridrun::Sampler;
 use crate::physics::SharedTables;
 use crate::run::evolve_in_memory;
-use indicatif::{ProgressBar, ProgressStyle};
-use rayon::prelude::*;
 use std::fmt::Write as _;
 use std::path::Path;
 
@@ -68,51 +66,27 @@ pub fn reproduce_table4(
             }
         }
     }
-    let pool = rayon::ThreadPoolBuilder::new()
-        .num_threads(jobs.max(1))
-        .build()
-        .map_err(|e| ReproduceError::Pool(e.to_string()))?;
-    let bar = progress.then(|| {
-        let b = ProgressBar::new(planets.len() as u64);
-        b.set_style(
-            ProgressStyle::with_template(
-                "{elapsed_precise} [{bar:30}] {pos}/{len} tracks, ETA {eta}",
-            )
-            .unwrap_or_else(|_| ProgressStyle::default_bar()),
-        );
-        b
-    });
-    let tracks: Vec<(f64, f64, f64, Vec<Option<f64>>)> = pool.install(|| {
-        planets
-            .par_iter()
-            .map(|&(m, f, s)| {
-                let mut cfg = base.clone();
-                cfg.planet.mass_mearth = Some(m);
-                cfg.planet.f_env = Some(f);
-                cfg.planet.flux_fearth = Some(s);
-                cfg.planet.a_au = None;
-                cfg.planet.core = core;
-                cfg.run.age_gyr = 10.0;
-                cfg.run.mass_loss = false;
-                let mut smp = Sampler::new(AGES_GYR.iter().map(|a| a * 1.0e9).collect());
-                let ok = evolve_in_memory(&cfg, &tables, &mut smp).is_ok();
-                let radii = (0..AGES_GYR.len())
-                    .map(|i| {
-                        ok.then(|| smp.values_at(i))
-                            .flatten()
-                            .and_then(|v| v.iter().find(|(n, _)| n == "radius_rearth").map(|x| x.1))
-                    })
-                    .collect();
-                if let Some(b) = &bar {
-                    b.inc(1);
-                }
-                (m, f, s, radii)
-            })
-            .collect()
-    });
-    if let Some(b) = &bar {
-        b.finish_and_clear();
-    }
+    let tracks: Vec<(f64, f64, f64, Vec<Option<f64>>)> =
+        super::par_map(&planets, jobs, progress, |&(m, f, s)| {
+            let mut cfg = base.clone();
+            cfg.planet.mass_mearth = Some(m);
+            cfg.planet.f_env = Some(f);
+            cfg.planet.flux_fearth = Some(s);
+            cfg.planet.a_au = None;
+            cfg.planet.core = core;
+            cfg.run.age_gyr = 10.0;
+            cfg.run.mass_loss = false;
+            let mut smp = Sampler::new(AGES_GYR.iter().map(|a| a * 1.0e9).collect());
+            let ok = evolve_in_memory(&cfg, &tables, &mut smp).is_ok();
+            let radii = (0..AGES_GYR.len())
+                .map(|i| {
+                    ok.then(|| smp.values_at(i))
+                        .flatten()
+                        .and_then(|v| v.iter().find(|(n, _)| n == "radius_rearth").map(|x| x.1))
+                })
+                .collect();
+            (m, f, s, radii)
+        })?;
     let mut samples = Vec::new();
     let mut csv = String::from(
         "mass_mearth,f_env,flux_fearth,age_gyr,radius_kelvin_rearth,radius_paper_fit_rearth\n",

@@ -4,9 +4,7 @@
 use crate::config::{Config, CoreChoice};
 use crate::physics::SharedTables;
 use crate::run::evolve_in_memory;
-use indicatif::{ProgressBar, ProgressStyle};
 use kelvin_engine::NullObserver;
-use rayon::prelude::*;
 use std::fmt::Write as _;
 use std::path::{Path, PathBuf};
 use thiserror::Error;
@@ -183,66 +181,41 @@ pub fn run_cells(
     progress: bool,
 ) -> Result<Vec<CellResult>, ReproduceError> {
     let tables = SharedTables::load(base)?;
-    let pool = rayon::ThreadPoolBuilder::new()
-        .num_threads(jobs.max(1))
-        .build()
-        .map_err(|e| ReproduceError::Pool(e.to_string()))?;
-    let bar = progress.then(|| {
-        let b = ProgressBar::new(cells.len() as u64);
-        b.set_style(
-            ProgressStyle::with_template(
-                "{elapsed_precise} [{bar:30}] {pos}/{len} runs, ETA {eta}",
-            )
-            .unwrap_or_else(|_| ProgressStyle::default_bar()),
-        );
-        b
-    });
-    let results = pool.install(|| {
-        cells
-            .par_iter()
-            .map(|c| {
-                let mut cfg = base.clone();
-                cfg.planet.mass_mearth = Some(c.mass_mearth);
-                cfg.planet.f_env = Some(c.f_env);
-                cfg.planet.flux_fearth = Some(c.flux_fearth);
-                cfg.planet.a_au = None;
-                cfg.planet.core = core;
-                cfg.run.age_gyr = age_gyr;
-                cfg.run.mass_loss = false;
-                let r = match evolve_in_memory(&cfg, &tables, &mut NullObserver) {
-                    Ok(s) => {
-                        let reached = matches!(s.stop, kelvin_engine::StopReason::MaxAge);
-                        let radius = s
-                            .final_row
-                            .as_ref()
-                            .filter(|_| reached)
-                            .map_or(f64::NAN, |r| r.radius_rearth);
-                        CellResult {
-                            cell: *c,
-                            radius_rearth: radius,
-                            stop: s.stop.label().into(),
-                            steps: s.steps,
-                            wall_s: s.wall_time_s,
-                        }
-                    }
-                    Err(e) => CellResult {
-                        cell: *c,
-                        radius_rearth: f64::NAN,
-                        stop: format!("error: {e}"),
-                        steps: 0,
-                        wall_s: 0.0,
-                    },
-                };
-                if let Some(b) = &bar {
-                    b.inc(1);
+    let results = super::par_map(cells, jobs, progress, |c| {
+        let mut cfg = base.clone();
+        cfg.planet.mass_mearth = Some(c.mass_mearth);
+        cfg.planet.f_env = Some(c.f_env);
+        cfg.planet.flux_fearth = Some(c.flux_fearth);
+        cfg.planet.a_au = None;
+        cfg.planet.core = core;
+        cfg.run.age_gyr = age_gyr;
+        cfg.run.mass_loss = false;
+        let r = match evolve_in_memory(&cfg, &tables, &mut NullObserver) {
+            Ok(s) => {
+                let reached = matches!(s.stop, kelvin_engine::StopReason::MaxAge);
+                let radius = s
+                    .final_row
+                    .as_ref()
+                    .filter(|_| reached)
+                    .map_or(f64::NAN, |r| r.radius_rearth);
+                CellResult {
+                    cell: *c,
+                    radius_rearth: radius,
+                    stop: s.stop.label().into(),
+                    steps: s.steps,
+                    wall_s: s.wall_time_s,
                 }
-                r
-            })
-            .collect::<Vec<_>>()
-    });
-    if let Some(b) = &bar {
-        b.finish_and_clear();
-    }
+            }
+            Err(e) => CellResult {
+                cell: *c,
+                radius_rearth: f64::NAN,
+                stop: format!("error: {e}"),
+                steps: 0,
+                wall_s: 0.0,
+            },
+        };
+        r
+    })?;
     Ok(results)
 }
 
