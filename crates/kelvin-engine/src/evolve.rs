@@ -446,6 +446,7 @@ fn build_initial(
     m_p_mearth: f64,
     roche_fraction: f64,
     r_max_roche_cm: f64,
+    r_max_evolution_cm: f64,
 ) -> Result<Option<(f64, StaticModel)>, EngineError> {
     let at = |s: f64| -> Result<Option<StaticModel>, EngineError> {
         match initial::static_model_at_entropy(set, s) {
@@ -510,6 +511,21 @@ fn build_initial(
                     }
                     Err(e) => Err(e),
                 }
+                .map(|found| {
+                    // Last fallback: no hot start below the initial-model radius cap exists
+                    // (strongly irradiated low-mass planets, whose coldest static envelope
+                    // with L ≥ 0 is already larger than the cap). Start from the coldest
+                    // static envelope the evolution itself accepts as bound.
+                    found.or_else(|| {
+                        initial::coolest_static(
+                            set,
+                            s_lo,
+                            s_law,
+                            COOLEST_SCAN_STEP_KB,
+                            r_max_evolution_cm,
+                        )
+                    })
+                })
             }
         }
         InitialState::LuminosityErgS(target) => {
@@ -584,6 +600,11 @@ fn secant_on_entropy(
 /// Errors are invalid input (before anything runs), a physics failure while setting up, or a
 /// static model that exists but cannot be converged. Every other end — including numerical
 /// failure after the retry budget — is a [`StopReason`] in the summary.
+///
+/// With the default initial state and no mass loss, a run that ends as a numerical failure
+/// or an unbound envelope is restarted from a colder static envelope (up to four times,
+/// 1 k_B/baryon colder each); the observer then sees only the kept attempt, and the
+/// summary's `initial_entropy_kb` is that attempt's.
 pub fn evolve(
     spec: &PlanetSpec,
     phys: &Physics,
@@ -645,12 +666,16 @@ pub fn evolve(
         controls,
         domain_log: Some(&domain_log),
     };
+    // The largest τ = 2/3 radius the evolution accepts as bound (its unbound stops).
+    let r_max_evolution_cm = (controls.unbound_hill_fraction * orbit.r_hill_cm)
+        .min(controls.unbound_bondi_fraction * r_bondi);
     let Some((s0_kb, sm)) = build_initial(
         &set,
         spec.initial,
         m_p / M_EARTH_CGS,
         roche_fraction,
         r_max_roche_cm,
+        r_max_evolution_cm,
     )?
     else {
         // A search whose trial envelopes (at the planet's own irradiation) left the
@@ -678,7 +703,120 @@ pub fn evolve(
             final_model: None,
         });
     };
-    evolve_from(&run, sm, s0_kb, observer, t0)
+    // Cooler restarts (default initial state, no mass loss): the hottest bound envelope is
+    // only CR16's choice of a start (§2.1), and radii at late ages forget the initial
+    // entropy. A start that the evolution cannot follow — very thin envelopes blown up by
+    // the heat of the core within years, ending as a numerical failure or an unbound
+    // envelope — is replaced by the static envelope `COOLER_RESTART_STEP_KB` colder, up to
+    // `COOLER_RESTARTS` times. With mass loss the unbound stop is physics (boil-off) and
+    // nothing is restarted.
+    let restart_cooler =
+        matches!(spec.initial, InitialState::Default) && !(spec.mass_loss && phys.escape.is_some());
+    if !restart_cooler {
+        return evolve_from(&run, sm, s0_kb, observer, t0);
+    }
+    let s_floor = controls
+        .initial_s_min_kb
+        .min(cr16_s_max_kb(m_p / M_EARTH_CGS) - 0.5);
+    let mut s_kb = s0_kb;
+    let mut sm = sm;
+    let mut restarts = 0usize;
+    loop {
+        let mut buffer = BufferedObserver::new(&*observer);
+        let summary = evolve_from(&run, sm, s_kb, &mut buffer, t0)?;
+        let failed = matches!(
+            summary.stop,
+            StopReason::NumericalFailure { .. } | StopReason::EnvelopeUnbound { .. }
+        );
+        let next = if failed && restarts < COOLER_RESTARTS {
+            next_cooler_start(&set, s_kb, s_floor, r_max_evolution_cm)
+        } else {
+            None
+        };
+        match next {
+            Some((s_next, sm_next)) => {
+                restarts += 1;
+                s_kb = s_next;
+                sm = sm_next;
+            }
+            None => {
+                replay(buffer.events, observer);
+                return Ok(summary);
+            }
+        }
+    }
+}
+
+/// Largest number of cooler restarts of a default-start run (see [`evolve`]).
+const COOLER_RESTARTS: usize = 4;
+/// Entropy decrement of one cooler restart [k_B/baryon].
+const COOLER_RESTART_STEP_KB: f64 = 1.0;
+/// Entropy step of the coldest-static-envelope scan of the initial model [k_B/baryon].
+const COOLEST_SCAN_STEP_KB: f64 = 0.25;
+
+/// The next colder start below `s_kb`: the first static envelope at s_kb − k·step (k ≥ 1)
+/// that exists and is bound (τ = 2/3 radius below `r_max_cm`), not below `s_floor`.
+fn next_cooler_start(
+    set: &Setup<'_>,
+    s_kb: f64,
+    s_floor: f64,
+    r_max_cm: f64,
+) -> Option<(f64, StaticModel)> {
+    let mut s = s_kb - COOLER_RESTART_STEP_KB;
+    while s >= s_floor - 1e-12 {
+        if let Ok(m) = initial::static_model_at_entropy(set, s) {
+            if initial::photo_radius(&m) < r_max_cm {
+                return Some((s, m));
+            }
+        }
+        s -= COOLER_RESTART_STEP_KB;
+    }
+    None
+}
+
+/// What an [`Observer`] was told during one attempt of a run.
+enum Event {
+    Step(HistoryRow),
+    Profile(HistoryRow, Box<Profile>),
+}
+
+/// Holds the events of one attempt of a run, so that only the attempt that is kept is
+/// passed on (a cooler restart discards the events of the failed attempt).
+struct BufferedObserver<'a> {
+    inner: &'a dyn Observer,
+    events: Vec<Event>,
+}
+
+impl<'a> BufferedObserver<'a> {
+    fn new(inner: &'a dyn Observer) -> Self {
+        Self {
+            inner,
+            events: Vec::new(),
+        }
+    }
+}
+
+/// Passes held events on, in their order.
+fn replay(events: Vec<Event>, target: &mut dyn Observer) {
+    for e in events {
+        match e {
+            Event::Step(row) => target.on_step(&row),
+            Event::Profile(row, p) => target.on_profile(&row, &p),
+        }
+    }
+}
+
+impl Observer for BufferedObserver<'_> {
+    fn on_step(&mut self, row: &HistoryRow) {
+        self.events.push(Event::Step(row.clone()));
+    }
+    fn wants_profile(&self, row: &HistoryRow) -> bool {
+        self.inner.wants_profile(row)
+    }
+    fn on_profile(&mut self, row: &HistoryRow, profile: &Profile) {
+        self.events
+            .push(Event::Profile(row.clone(), Box::new(profile.clone())));
+    }
 }
 
 #[allow(clippy::too_many_lines)]

@@ -720,3 +720,34 @@ pub fn continue_in_flux(
     }
     Ok(Some((s_kb, sm)))
 }
+
+/// The coldest static envelope in [s_lo, s_hi] [k_B/baryon], scanning upwards in steps of
+/// `step_kb`: the first entropy whose static model exists and whose τ = 2/3 radius is below
+/// `r_max_cm`. Used when no hot start below the initial-model cap exists: CR16 §2.1 takes
+/// the hottest bound envelope; a planet without one starts from the coldest static envelope
+/// instead (for a strongly irradiated low-mass planet, the coldest with L ≥ 0, already
+/// close to its irradiated equilibrium), since radii at late ages forget the initial
+/// entropy. `None` when no entropy in the range works.
+pub fn coolest_static(
+    set: &Setup<'_>,
+    s_lo: f64,
+    s_hi: f64,
+    step_kb: f64,
+    r_max_cm: f64,
+) -> Option<(f64, StaticModel)> {
+    // Trials far from the planet's hottest envelope say nothing about table edges.
+    let quiet = Setup {
+        domain_log: None,
+        ..*set
+    };
+    let mut s = s_lo;
+    while s <= s_hi + 1e-12 {
+        if let Ok(m) = static_model_at_entropy(&quiet, s) {
+            if photo_radius(&m) < r_max_cm {
+                return Some((s, m));
+            }
+        }
+        s += step_kb;
+    }
+    None
+}

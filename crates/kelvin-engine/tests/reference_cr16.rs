@@ -164,3 +164,35 @@ fn stripping_age_with_mass_loss_is_converged_in_time_step() {
     assert!(n1 <= 500, "benchmark track took {n1} steps (target <= 500)");
     assert!(rel.abs() < 0.05);
 }
+
+#[test]
+fn thin_envelopes_at_0p1_fearth_within_5_percent() {
+    // Thin envelopes (f_env 5e-4 and 5e-3) at 0.1 F⊕: the hottest bound start is blown up
+    // by the core heat within years; the run restarts from a cooler static envelope
+    // (evolve: cooler restarts). CR16 Table 2 values, 5 % as for the other spot cells.
+    check_table2_cells(&[(0.1, 2.0, 0.0005), (0.1, 1.5, 0.005)]);
+    // Only the kept attempt reaches the observer: one initial model, model numbers
+    // increasing by one, ages increasing.
+    let spec = PlanetSpec {
+        a_au: None,
+        flux_fearth: Some(0.1),
+        mass_loss: false,
+        max_age_yr: 1e10,
+        ..PlanetSpec::with_total_mass(2.0, 0.0005)
+    };
+    let phys = tables().physics_for(&spec).unwrap();
+    let mut rec = HistoryRecorder::default();
+    let s = evolve(&spec, &phys, &Controls::default(), &mut rec).unwrap();
+    assert_eq!(s.stop, StopReason::MaxAge);
+    // The start is colder than the hottest bound envelope of CR16's law.
+    assert!(
+        s.initial_entropy_kb < cr16_s_max_kb(2.0) - 0.5,
+        "{}",
+        s.initial_entropy_kb
+    );
+    assert_eq!(rec.rows.len(), s.steps + 1);
+    for (i, w) in rec.rows.windows(2).enumerate() {
+        assert_eq!(w[0].model_number, i);
+        assert!(w[1].star_age > w[0].star_age);
+    }
+}
