@@ -501,35 +501,11 @@ pub fn static_model_at_entropy(set: &Setup<'_>, s_kb: f64) -> Result<StaticModel
         return Err(StaticFailure::Unbound { s_kb });
     };
     let _ = m_p;
-    let mut model = model_from_profile(set, &shot, r, l).ok_or(StaticFailure::NotConverged {
+    let model = model_from_profile(set, &shot, r, l).ok_or(StaticFailure::NotConverged {
         s_kb,
         reason: "shooting profile too short".into(),
     })?;
-    let ctx = Context {
-        phys: set.phys,
-        comp: set.comp,
-        age_s: 0.0,
-        f_bol: set.f_bol,
-        albedo: set.albedo,
-        l_scale: l,
-        mode: Mode::StaticEntropy(s_c),
-        boundary_guess: None,
-    };
-    match solver::newton(&ctx, &mut model, &static_settings(set.controls)) {
-        Ok(mut res) => {
-            solver::fill_photospheres(&ctx, &model, &mut res.system)
-                .map_err(StaticFailure::Physics)?;
-            Ok(StaticModel {
-                model,
-                system: res.system,
-                iterations: res.iterations,
-            })
-        }
-        Err(e) => Err(StaticFailure::NotConverged {
-            s_kb,
-            reason: format!("{e:?}"),
-        }),
-    }
+    solve_static(set, model, s_kb, s_c, l)
 }
 
 /// The photospheric (τ = 2/3) radius of a converged static model [cm].
@@ -588,6 +564,42 @@ pub fn hottest_bound(
     Ok(best)
 }
 
+/// Solves the static problem (base entropy `s_c` in cgs, `s_kb` in k_B/baryon for messages)
+/// from the starting `model`, and fills its photospheric levels.
+fn solve_static(
+    set: &Setup<'_>,
+    mut model: Model,
+    s_kb: f64,
+    s_c: f64,
+    l_scale: f64,
+) -> Result<StaticModel, StaticFailure> {
+    let ctx = Context {
+        phys: set.phys,
+        comp: set.comp,
+        age_s: 0.0,
+        f_bol: set.f_bol,
+        albedo: set.albedo,
+        l_scale,
+        mode: Mode::StaticEntropy(s_c),
+        boundary_guess: None,
+    };
+    match solver::newton(&ctx, &mut model, &static_settings(set.controls)) {
+        Ok(mut res) => {
+            solver::fill_photospheres(&ctx, &model, &mut res.system)
+                .map_err(StaticFailure::Physics)?;
+            Ok(StaticModel {
+                model,
+                system: res.system,
+                iterations: res.iterations,
+            })
+        }
+        Err(e) => Err(StaticFailure::NotConverged {
+            s_kb,
+            reason: format!("{e:?}"),
+        }),
+    }
+}
+
 /// The Roche-lobe radius of the planet as a fraction of its Hill radius, from Eggleton
 /// (1983, ApJ 268, 368), Eq. (2): r_L / a = 0.49 q^{2/3} / (0.6 q^{2/3} + ln(1 + q^{1/3})),
 /// with q = M_p / M_* and R_Hill = a (q/3)^{1/3}. About 0.70 for q ≪ 1.
@@ -606,32 +618,9 @@ pub fn relax_static(
     start: &Model,
     s_kb: f64,
 ) -> Result<StaticModel, StaticFailure> {
-    let mut model = start.clone();
-    let ctx = Context {
-        phys: set.phys,
-        comp: set.comp,
-        age_s: 0.0,
-        f_bol: set.f_bol,
-        albedo: set.albedo,
-        l_scale: model.l[0].abs().max(1e15),
-        mode: Mode::StaticEntropy(s_kb * S_UNIT),
-        boundary_guess: None,
-    };
-    match solver::newton(&ctx, &mut model, &static_settings(set.controls)) {
-        Ok(mut res) => {
-            solver::fill_photospheres(&ctx, &model, &mut res.system)
-                .map_err(StaticFailure::Physics)?;
-            Ok(StaticModel {
-                model,
-                system: res.system,
-                iterations: res.iterations,
-            })
-        }
-        Err(e) => Err(StaticFailure::NotConverged {
-            s_kb,
-            reason: format!("{e:?}"),
-        }),
-    }
+    let model = start.clone();
+    let l_scale = model.l[0].abs().max(1e15);
+    solve_static(set, model, s_kb, s_kb * S_UNIT, l_scale)
 }
 
 /// Largest factor in bolometric flux of one continuation step of [`continue_in_flux`].
