@@ -254,3 +254,41 @@ fn escape_params_round_trip_through_toml() {
     let q: EscapeParams = toml::from_str(&s).unwrap();
     assert_eq!(p, q);
 }
+
+#[test]
+fn rr_limited_rate_needs_its_sonic_point_above_r_euv() {
+    // The MC09 hot Jupiter has λ = GM/(c_s² R) ≈ 5.4 (physics_params §6): the rr-limited
+    // rate applies. A 6 M⊕ planet puffed to 8 R⊕ has λ ≈ 0.5: its sonic point
+    // GM/(2c_s²) lies inside R_EUV, MC09 eq. 20 does not describe it, energy-limited is imposed.
+    let model = MurrayClay09::new(EscapeParams::default()).unwrap();
+    let mut hi = input(0.05);
+    hi.f_xuv_erg_cm2_s = 1e8;
+    let r = model.rate(&hi).unwrap();
+    assert!(r.lambda_euv > 2.0 && r.lambda_euv < 6.0, "λ = {}", r.lambda_euv);
+    assert_eq!(r.regime, EscapeRegime::RecombinationLimited);
+    let cs = sound_speed_cm_s(1e4).unwrap();
+    let mut puffy = input(0.1);
+    puffy.m_p_g = 6.0 * 5.972e27;
+    puffy.r_p_cm = 8.0 * 6.371e8;
+    puffy.p_photo_dyn_cm2 = 1e4;
+    puffy.t_photo_k = 900.0;
+    puffy.f_xuv_erg_cm2_s = 5e4;
+    let r = model.rate(&puffy).unwrap();
+    assert_relative_eq!(
+        r.lambda_euv,
+        G_CGS * puffy.m_p_g / (cs * cs * r.r_euv_cm),
+        max_relative = 1e-12
+    );
+    assert!(r.lambda_euv < 2.0);
+    assert!(r.mdot_rr_limited_g_s < r.mdot_energy_limited_g_s);
+    assert_eq!(r.regime, EscapeRegime::EnergyLimited);
+    assert_eq!(r.mdot_g_s, r.mdot_energy_limited_g_s);
+    // CR16 §2.3 literally: the lesser of the two.
+    let literal = MurrayClay09::new(EscapeParams {
+        rr_requires_sonic_point_above_base: false,
+        ..EscapeParams::default()
+    })
+    .unwrap();
+    let r = literal.rate(&puffy).unwrap();
+    assert_eq!(r.regime, EscapeRegime::RecombinationLimited);
+}

@@ -253,6 +253,9 @@ pub struct HostConfig {
     pub luminosity_lsun: f64,
     /// Stellar mass [M☉] (tidal factor, Hill radius).
     pub mass_msun: f64,
+    /// How the XUV law is scaled to this host: `bolometric` (∝ L_bol/L☉) or `solar`
+    /// (the Sun-like XUV history CR16 §2.3 assume, whatever L_bol is).
+    pub xuv_scaling: String,
 }
 
 impl Default for HostConfig {
@@ -260,6 +263,7 @@ impl Default for HostConfig {
         Self {
             luminosity_lsun: 1.0,
             mass_msun: 1.0,
+            xuv_scaling: "solar".into(),
         }
     }
 }
@@ -276,6 +280,11 @@ impl Documented for HostConfig {
             key: "mass_msun",
             unit: "M_sun",
             doc: "host mass, for the Hill radius of the tidal factor (Erkaev et al. 2007)",
+        },
+        FieldDoc {
+            key: "xuv_scaling",
+            unit: "-",
+            doc: "XUV law scaled to the host: bolometric (times L_bol/L_sun) or solar (the Sun-like XUV history CR16 assume)",
         },
     ];
 }
@@ -429,6 +438,9 @@ pub struct EscapeConfig {
     pub regime: String,
     /// XUV history: "ribas05" or "cr16_lineage".
     pub xuv: String,
+    /// Impose the rr-limited rate only where MC09 eq. 20 is valid (sonic point above R_EUV,
+    /// λ = GM/(c_s² R_EUV) > 2); elsewhere energy-limited. False: CR16 §2.3 literally.
+    pub rr_requires_sonic_point_above_base: bool,
 }
 
 impl Default for EscapeConfig {
@@ -437,6 +449,7 @@ impl Default for EscapeConfig {
             efficiency: 0.1,
             regime: "lesser".into(),
             xuv: "ribas05".into(),
+            rr_requires_sonic_point_above_base: true,
         }
     }
 }
@@ -458,6 +471,11 @@ impl Documented for EscapeConfig {
             key: "xuv",
             unit: "-",
             doc: "host XUV history: ribas05 (29.7 (t/Gyr)^-1.23 erg cm^-2 s^-1 at 1 AU, saturated before 0.1 Gyr) or cr16_lineage (log10 L_EUV = 29.12 - 1.24 log10 t/Gyr)",
+        },
+        FieldDoc {
+            key: "rr_requires_sonic_point_above_base",
+            unit: "-",
+            doc: "with regime = lesser, use the rr-limited rate (MC09 eq. 20) only where its sonic point G M/(2 c_s^2) lies above R_EUV, else energy-limited; false = CR16 §2.3 literally",
         },
     ];
 }

@@ -272,6 +272,7 @@ pub fn validate(cfg: &Config) -> Result<(), ConfigError> {
     }
     escape_mode(&e.regime)?;
     xuv_law(&e.xuv)?;
+    xuv_scaling(&cfg.host.xuv_scaling)?;
     Ok(())
 }
 
@@ -285,6 +286,20 @@ fn escape_mode(s: &str) -> Result<kelvin_planet::EscapeMode, ConfigError> {
             key: "regime",
             value: other.into(),
             reason: "expected lesser, energy_limited or recombination_limited".into(),
+        }),
+    }
+}
+
+fn xuv_scaling(s: &str) -> Result<kelvin_planet::host::XuvScaling, ConfigError> {
+    use kelvin_planet::host::XuvScaling;
+    match s {
+        "bolometric" => Ok(XuvScaling::WithBolometric),
+        "solar" => Ok(XuvScaling::Solar),
+        other => Err(ConfigError::Invalid {
+            section: "host",
+            key: "xuv_scaling",
+            value: other.into(),
+            reason: "expected bolometric or solar".into(),
         }),
     }
 }
@@ -370,12 +385,13 @@ pub fn build_run(cfg: &Config, tables: &SharedTables) -> Result<RunSetup, BuildE
             l_bol_lsun: cfg.host.luminosity_lsun,
         },
         xuv: xuv_law(&cfg.escape.xuv)?,
-        ..kp::HostParams::default()
+        xuv_scaling: xuv_scaling(&cfg.host.xuv_scaling)?,
     })
     .map_err(|e| BuildError::Planet(e.to_string()))?;
     let escape = kp::MurrayClay09::new(kp::EscapeParams {
         mode: escape_mode(&cfg.escape.regime)?,
         efficiency: cfg.escape.efficiency,
+        rr_requires_sonic_point_above_base: cfg.escape.rr_requires_sonic_point_above_base,
         ..kp::EscapeParams::default()
     })
     .map_err(|e| BuildError::Planet(e.to_string()))?;

@@ -119,6 +119,13 @@ pub struct EscapeParams {
     pub alpha_rec_cm3_s: f64,
     /// Temperature of the ionised wind \[K\]. Default 10⁴ (CR16 §2.3).
     pub t_wind_k: f64,
+    /// Use the rr-limited rate only where it is valid: MC09 eq. 20 describes a wind that is
+    /// subsonic at R_EUV and passes its sonic point r_s = G M_p/(2 c_s²) above it. Where
+    /// r_s ≤ R_EUV (puffy sub-Neptunes: λ = G M_p/(c_s² R_EUV) ≤ 2) the 10⁴ K gas at R_EUV is
+    /// already unbound, the formula's exp(2 − λ) prefactor no longer describes the flow, and
+    /// the energy supply is the limit: the energy-limited rate is imposed. Default true;
+    /// false applies CR16 §2.3 literally (the lesser of the two everywhere).
+    pub rr_requires_sonic_point_above_base: bool,
 }
 
 impl Default for EscapeParams {
@@ -131,6 +138,7 @@ impl Default for EscapeParams {
             sigma_13p6_cm2: 6.0e-18,
             alpha_rec_cm3_s: 2.7e-13,
             t_wind_k: 1.0e4,
+            rr_requires_sonic_point_above_base: true,
         }
     }
 }
@@ -178,6 +186,9 @@ pub struct EscapeRate {
     pub k_tide: f64,
     /// ξ = R_Hill / R_EUV.
     pub xi: f64,
+    /// λ = G M_p / (c_s² R_EUV): twice the sonic radius over R_EUV. The rr-limited rate is
+    /// valid for λ > 2 (see [`EscapeParams::rr_requires_sonic_point_above_base`]).
+    pub lambda_euv: f64,
 }
 
 /// R_EUV from CR16 eq. (2) with P_EUV and H as in the module doc.

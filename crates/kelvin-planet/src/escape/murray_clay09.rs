@@ -111,6 +111,10 @@ impl MurrayClay09 {
         };
         let el = energy_limited_g_s(p.efficiency, f, r, r_euv, m, k)?;
         let rr = rr_limited_g_s(f, m, r_euv, p.h_nu0_ev, p.alpha_rec_cm3_s, p.t_wind_k)?;
+        let cs = sound_speed_cm_s(p.t_wind_k)?;
+        let lambda_euv = G_CGS * m / (cs * cs * r_euv);
+        // MC09 eq. 20 needs the sonic point above R_EUV (λ > 2); below, energy-limited.
+        let rr_valid = !p.rr_requires_sonic_point_above_base || lambda_euv > 2.0;
         let (mdot, regime) = if f == 0.0 {
             (0.0, EscapeRegime::Off)
         } else {
@@ -119,7 +123,7 @@ impl MurrayClay09 {
                 EscapeMode::EnergyLimited => (el, EscapeRegime::EnergyLimited),
                 EscapeMode::RecombinationLimited => (rr, EscapeRegime::RecombinationLimited),
                 EscapeMode::Lesser => {
-                    if el <= rr {
+                    if el <= rr || !rr_valid {
                         (el, EscapeRegime::EnergyLimited)
                     } else {
                         (rr, EscapeRegime::RecombinationLimited)
@@ -138,6 +142,7 @@ impl MurrayClay09 {
             scale_height_cm: h,
             k_tide: k,
             xi,
+            lambda_euv,
         })
     }
 }
