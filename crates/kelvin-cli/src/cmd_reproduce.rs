@@ -15,6 +15,24 @@ pub enum Experiment {
     Table3,
     /// CR16 Table 4: refit the radius model to kelvin's grid (rocky and ice–rock).
     Table4,
+    /// CR16 Table 1: gas giants with 0–100 M⊕ cores, radii at 0.3, 1 and 4.5 Gyr.
+    Table1,
+    /// CR16 §3.2 mass-loss benchmarks (Murray-Clay 2009, Owen & Wu 2013, Lopez & Fortney 2013).
+    Benchmarks,
+    /// CR16 §3.2 Kepler-36 b and c with mass loss, and the hysteresis check.
+    Kepler36,
+    /// CR16 Fig. 4: mass-losing vs constant-mass planets of the same final state.
+    Hysteresis,
+    /// CR16 Fig. 1: mass–radius relations with mass loss at 1 and 10 Gyr.
+    Massradius,
+    /// CR16 Fig. 2: ultra-low-density planets (Batygin & Stevenson 2013 temperatures).
+    Lowdensity,
+    /// CR16 Fig. 3: radius as a proxy of envelope fraction at 0.1 AU.
+    Proxy,
+    /// CR16 Fig. 5: envelope lifetime M_env/Ṁ at 100 Myr.
+    Tauenv,
+    /// CR16 Figs. 6–8: population synthesis at 0.07, 0.1 and 0.25 AU.
+    Population,
 }
 
 /// Arguments of `kelvin reproduce`.
@@ -39,8 +57,18 @@ pub struct ReproduceArgs {
 
 /// Runs `kelvin reproduce`.
 pub fn run(a: &ReproduceArgs) -> Result<(), Box<dyn std::error::Error>> {
-    if let Experiment::Table4 = a.experiment {
-        return run_table4(a);
+    match a.experiment {
+        Experiment::Table4 => return run_table4(a),
+        Experiment::Table1 => return crate::cmd_table1::run(a),
+        Experiment::Benchmarks | Experiment::Kepler36 | Experiment::Hysteresis => {
+            return crate::cmd_massloss::run(a)
+        }
+        Experiment::Massradius
+        | Experiment::Lowdensity
+        | Experiment::Proxy
+        | Experiment::Tauenv
+        | Experiment::Population => return crate::cmd_population::run(a),
+        Experiment::Table2 | Experiment::Table3 => {}
     }
     let (name, file, core, title) = match a.experiment {
         Experiment::Table2 => (
@@ -49,7 +77,7 @@ pub fn run(a: &ReproduceArgs) -> Result<(), Box<dyn std::error::Error>> {
             CoreChoice::Rocky,
             "CR16 Table 2 (rocky cores, 10 Gyr): paper vs kelvin",
         ),
-        Experiment::Table3 | Experiment::Table4 => (
+        _ => (
             "table3",
             "table3_icerock_10gyr_radii.csv",
             CoreChoice::Icerock,
@@ -101,7 +129,7 @@ pub fn run(a: &ReproduceArgs) -> Result<(), Box<dyn std::error::Error>> {
     Ok(())
 }
 
-fn jobs_or_cores(jobs: Option<usize>) -> usize {
+pub(crate) fn jobs_or_cores(jobs: Option<usize>) -> usize {
     jobs.unwrap_or_else(|| {
         std::thread::available_parallelism()
             .map(|n| n.get())

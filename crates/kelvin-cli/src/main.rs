@@ -6,7 +6,10 @@ use std::process::ExitCode;
 mod cmd_eos;
 mod cmd_evolve;
 mod cmd_grid;
+mod cmd_massloss;
+mod cmd_population;
 mod cmd_reproduce;
+mod cmd_table1;
 
 /// kelvin — evolution of planets with H/He envelopes (Henyey solver; Chen & Rogers 2016).
 #[derive(Parser)]

@@ -2,6 +2,9 @@
 //! and writes a CSV, a summary and a figure.
 
 pub mod fit;
+pub mod massloss;
+pub mod population;
+pub mod table1;
 pub mod table4;
 pub mod tables;
 
