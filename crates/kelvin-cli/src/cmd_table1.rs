@@ -1,8 +1,36 @@
-//! `kelvin reproduce` for the experiments of this module (placeholder until they land).
+//! `kelvin reproduce table1`: CR16 Table 1 (gas giants with 50/50 ice–rock cores, L_core = 0,
+//! no mass loss, radii at 0.3, 1 and 4.5 Gyr), computed and compared with the paper.
 
-use crate::cmd_reproduce::ReproduceArgs;
+use crate::cmd_reproduce::{jobs_or_cores, ReproduceArgs};
+use kelvin::config::Config;
+use kelvin::experiments::table1::reproduce_table1;
+use std::io::IsTerminal;
+use std::path::PathBuf;
 
-/// Runs the experiment named in `a`.
+/// Runs `kelvin reproduce table1 [--reference F] [--config F] [--out DIR] [--jobs N]`.
 pub fn run(a: &ReproduceArgs) -> Result<(), Box<dyn std::error::Error>> {
-    Err(format!("`kelvin reproduce {:?}` is not built yet", a.experiment).into())
+    let reference = a
+        .reference
+        .clone()
+        .unwrap_or_else(|| PathBuf::from("reference").join("table1_jovian_radii.csv"));
+    let base = match &a.config {
+        Some(p) => Config::from_file(p)?,
+        None => Config::default(),
+    };
+    let out = a
+        .out
+        .clone()
+        .unwrap_or_else(|| PathBuf::from("runs").join("table1"));
+    let jobs = jobs_or_cores(a.jobs);
+    let o = reproduce_table1(
+        &reference,
+        &base,
+        &out,
+        jobs,
+        std::io::stderr().is_terminal(),
+    )?;
+    print!("{}", o.text);
+    let names: Vec<String> = o.files.iter().map(|p| p.display().to_string()).collect();
+    println!("written: {}", names.join(", "));
+    Ok(())
 }

@@ -81,7 +81,7 @@ fn hint(s: &Option<String>) -> String {
 }
 
 /// `[planet]`: the planet to evolve.
-#[derive(Debug, Clone, PartialEq, Serialize, Deserialize, Default)]
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
 #[serde(default, deny_unknown_fields)]
 pub struct PlanetConfig {
     /// Total initial mass [M⊕] (core + envelope). Required.
@@ -107,6 +107,25 @@ pub struct PlanetConfig {
     /// Initial radius at τ = 2/3 [R⊕] (default: CR16's recipe).
     #[serde(skip_serializing_if = "Option::is_none")]
     pub initial_radius_rearth: Option<f64>,
+    /// Core luminosity on: L_core = −c_v M_core dT/dt + L_radio (CR16 eq. 4). False sets
+    /// L_core = 0 (no radiogenic heat, no heat capacity), as CR16 Table 1 (§3.1).
+    pub core_luminosity: bool,
+}
+
+impl Default for PlanetConfig {
+    fn default() -> Self {
+        Self {
+            mass_mearth: None,
+            f_env: None,
+            core: CoreChoice::default(),
+            a_au: None,
+            flux_fearth: None,
+            initial_entropy_kb: None,
+            initial_luminosity_erg_s: None,
+            initial_radius_rearth: None,
+            core_luminosity: true,
+        }
+    }
 }
 
 /// Core composition names accepted in the config (mapped onto the core models).
@@ -181,6 +200,11 @@ impl Documented for PlanetConfig {
             key: "initial_radius_rearth",
             unit: "R_earth",
             doc: "initial radius at tau = 2/3, instead of the entropy",
+        },
+        FieldDoc {
+            key: "core_luminosity",
+            unit: "bool",
+            doc: "core heat on: L_core = -c_v M_core dT/dt + L_radio (CR16 eq. 4); false: L_core = 0, no radiogenic heat and no core heat capacity (CR16 Table 1, §3.1)",
         },
     ];
 }
@@ -470,7 +494,7 @@ impl Documented for EscapeConfig {
         FieldDoc {
             key: "xuv",
             unit: "-",
-            doc: "host XUV history: ribas05 (29.7 (t/Gyr)^-1.23 erg cm^-2 s^-1 at 1 AU, saturated before 0.1 Gyr) or cr16_lineage (log10 L_EUV = 29.12 - 1.24 log10 t/Gyr)",
+            doc: "host XUV history: ribas05 (29.7 (t/Gyr)^-1.23 erg cm^-2 s^-1 at 1 AU, saturated before 0.1 Gyr) or cr16_lineage (log10 L_EUV = 29.12 - 1.24 log10 t/Gyr, held at its 10 Myr value before 10 Myr)",
         },
         FieldDoc {
             key: "rr_requires_sonic_point_above_base",

@@ -307,7 +307,14 @@ fn xuv_scaling(s: &str) -> Result<kelvin_planet::host::XuvScaling, ConfigError> 
 fn xuv_law(s: &str) -> Result<kelvin_planet::host::XuvLaw, ConfigError> {
     match s {
         "ribas05" => Ok(kelvin_planet::host::XuvLaw::default()),
-        "cr16_lineage" => Ok(kelvin_planet::host::XuvLaw::cr16_lineage()),
+        // The lineage law has no saturation; it is held at its 10 Myr value before 10 Myr
+        // (the default start of mass loss, CR16 §2.3), so that F_XUV is defined at age 0
+        // and the imposed rates are those of the unsaturated law.
+        "cr16_lineage" => Ok(kelvin_planet::host::XuvLaw::Cr16Lineage {
+            log10_l_euv_1gyr_erg_s: 29.12,
+            slope: 1.24,
+            t_sat_gyr: Some(0.01),
+        }),
         other => Err(ConfigError::Invalid {
             section: "escape",
             key: "xuv",
@@ -374,6 +381,9 @@ pub fn build_run(cfg: &Config, tables: &SharedTables) -> Result<RunSetup, BuildE
     let core = kp::HeavyCore::new(
         &kp::HeavyCoreParams {
             kind,
+            // CR16 eq. 4's L_radio, or none with `planet.core_luminosity = false` (Table 1).
+            radiogenic_heating: cfg.planet.core_luminosity,
+            thermal_inertia: cfg.planet.core_luminosity,
             ..kp::HeavyCoreParams::default()
         },
         resolved.m_core_g,
@@ -401,7 +411,8 @@ pub fn build_run(cfg: &Config, tables: &SharedTables) -> Result<RunSetup, BuildE
         boundary: Arc::new(Guillot10Boundary(atm)),
         core: Arc::new(HeavyCoreModel {
             core,
-            thermal_inertia: true,
+            // CR16 eq. 4's −c_v M_core dT/dt, off with `planet.core_luminosity = false`.
+            thermal_inertia: cfg.planet.core_luminosity,
         }),
         host: Arc::new(PlanetHost(host)),
         escape: Some(Arc::new(PlanetEscape(escape))),

@@ -1,0 +1,69 @@
+//! CR16 §3.2 with mass loss: Kepler-36c against the paper, and the mass bookkeeping of a
+//! mass-losing run.
+#![allow(clippy::unwrap_used, clippy::expect_used, clippy::panic)]
+
+use kelvin::config::Config;
+use kelvin::experiments::massloss::{
+    benchmark_cases, bookkeeping, kepler36_config, run_track, K36C_A_AU,
+};
+use kelvin::physics::SharedTables;
+
+/// CR16 §3.2 / §4.4: Kepler-36c, started at 9.41 M⊕ with a 22 % envelope, ends at 10 Gyr with
+/// R = 3.75 R⊕ and f_env = 8.2 %. Tolerances: 5 % in radius (CR16 quote their MESA radius
+/// 2 % above the measured 3.679 R⊕; kelvin's microphysics differs from MESA r7623's in the
+/// EOS blend and atmosphere, worth a few % in Table 2) and 20 % in f_env (the XUV history and
+/// its saturation CR16 used are not stated: the mass lost, 1.4 M⊕, is uncertain at that level).
+#[test]
+#[ignore = "kelvin ends Kepler-36c at 3.38 R⊕ (-9.9 % vs 3.75) with f_env 7.0 % (-15 %): the \
+            radius is outside 5 %; kelvin loses 1.52 M⊕ (CR16 1.40) and shows no hysteresis \
+            (its 8.01 M⊕ / 8.2 % constant-mass planet: 3.55 R⊕ vs CR16 3.51), see \
+            docs/validation.md, Kepler-36"]
+fn kepler36c_ends_near_cr16_radius_and_envelope_fraction() {
+    let cfg = kepler36_config(&Config::default(), 9.41, 0.22, K36C_A_AU, true);
+    let tables = SharedTables::load(&cfg).unwrap();
+    let t = run_track(&cfg, &tables, "k36c", &[]);
+    assert_eq!(t.stop, "max_age", "{}", t.stop_detail);
+    let last = t.last().unwrap();
+    let dr = last.radius_rearth / 3.75 - 1.0;
+    let df = last.f_env / 0.082 - 1.0;
+    assert!(
+        dr.abs() < 0.05,
+        "R = {} R⊕ ({:+.1} %)",
+        last.radius_rearth,
+        100.0 * dr
+    );
+    assert!(
+        df.abs() < 0.20,
+        "f_env = {} ({:+.1} %)",
+        last.f_env,
+        100.0 * df
+    );
+}
+
+/// Mass conservation of a mass-losing run (Owen & Wu 2013 Fig. 3 planet, 20 M⊕ with a 12 M⊕
+/// core at 0.1 AU, to 0.3 Gyr: most of its loss happens then). The engine's ledger ∫Ṁ dt must
+/// equal initial − final mass to round-off (1e-10 relative); the backward-Euler sum of the
+/// history's Ṁ column, Σ Ṁ_k Δt_k, likewise; the trapezoid of Ṁ over the history rows differs
+/// from it by O(Δt dṀ/dt) per step, and the onset of mass loss at 10 Myr (Ṁ jumps from 0, which the trapezoid halves over the
+/// first step) adds the largest part: 10 %.
+#[test]
+fn mass_lost_equals_the_integral_of_the_mass_loss_rate() {
+    let case = benchmark_cases()
+        .into_iter()
+        .find(|c| c.name == "ow13_fig3_0.1au")
+        .unwrap();
+    let mut cfg = Config::default();
+    cfg.planet.mass_mearth = Some(case.mass_mearth);
+    cfg.planet.f_env = Some(1.0 - case.core_mearth / case.mass_mearth);
+    cfg.planet.a_au = Some(case.a_au);
+    cfg.run.age_gyr = 0.3;
+    cfg.run.mass_loss = true;
+    let tables = SharedTables::load(&cfg).unwrap();
+    let t = run_track(&cfg, &tables, "ow13", &[]);
+    assert_eq!(t.stop, "max_age", "{}", t.stop_detail);
+    let b = bookkeeping(&t).unwrap();
+    assert!(b.delta_mass_g > 1e26, "the planet must lose mass: {b:?}");
+    assert!(b.rel_err_ledger < 1e-10, "{b:?}");
+    assert!(b.rel_err_sum < 1e-10, "{b:?}");
+    assert!(b.rel_err_trapezoid < 0.10, "{b:?}");
+}
