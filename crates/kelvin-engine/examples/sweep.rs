@@ -1,4 +1,8 @@
-//! The robustness sweep over the domain with the CR16 physics; prints the outcome table.
+//! The robustness sweep over the domain with the CR16 physics: one line per run, then the
+//! outcome table (overall and per mass) as markdown.
+//!
+//! Usage: `sweep [--threads N] [--masses 1,3,10] [--f-env 1e-3,0.1] [--fluxes 10,1000]`
+//! (defaults: [`SweepGrid::default`], threads from rayon's default).
 #![allow(
     clippy::unwrap_used,
     clippy::expect_used,
@@ -8,22 +12,50 @@
 )]
 use kelvin_engine::adapters::Cr16Tables;
 use kelvin_engine::*;
+use std::collections::BTreeMap;
+
+fn list(v: &str) -> Vec<f64> {
+    v.split(',')
+        .map(|x| x.trim().parse().expect("a comma-separated list of numbers"))
+        .collect()
+}
 
 fn main() {
+    let args: Vec<String> = std::env::args().collect();
+    let mut grid = SweepGrid::default();
+    let mut threads: Option<usize> = None;
+    let mut i = 1;
+    while i < args.len() {
+        let val = || args.get(i + 1).cloned().expect("a value after the flag");
+        match args[i].as_str() {
+            "--threads" => threads = Some(val().parse().expect("--threads N")),
+            "--masses" => grid.mass_mearth = list(&val()),
+            "--f-env" => grid.f_env = list(&val()),
+            "--fluxes" => grid.flux_fearth = list(&val()),
+            other => panic!("unknown argument {other} (--threads, --masses, --f-env, --fluxes)"),
+        }
+        i += 2;
+    }
+    let mut builder = rayon::ThreadPoolBuilder::new();
+    if let Some(n) = threads {
+        builder = builder.num_threads(n);
+    }
+    let pool = builder.build().unwrap();
     let tables = Cr16Tables::load().unwrap();
-    let grid = SweepGrid::default();
     let t = std::time::Instant::now();
-    let rep = sweep(&grid, &Controls::default(), |p| tables.physics_for(p));
+    let rep = pool.install(|| sweep(&grid, &Controls::default(), |p| tables.physics_for(p)));
+    let wall = t.elapsed().as_secs_f64();
     for p in &rep.points {
-        let (steps, retries, r) = p.summary.as_ref().map_or((0, 0, f64::NAN), |s| {
+        let (steps, retries, r, w) = p.summary.as_ref().map_or((0, 0, f64::NAN, 0.0), |s| {
             (
                 s.steps,
                 s.retries,
                 s.final_row.as_ref().map_or(f64::NAN, |r| r.radius_rearth),
+                s.wall_time_s,
             )
         });
         println!(
-            "M {:>6} f {:>7} F {:>7} {:?}: {} steps {} retries {} R {:.3} {}",
+            "M {:>6} f {:>7} F {:>7} {:?}: {} steps {} retries {} R {:.3} wall {:.2} s {}",
             p.planet.mass_mearth.unwrap(),
             p.planet.f_env.unwrap(),
             p.planet.flux_fearth.unwrap(),
@@ -32,6 +64,7 @@ fn main() {
             steps,
             retries,
             r,
+            w,
             match (&p.error, p.summary.as_ref().map(|s| &s.stop)) {
                 (Some(e), _) => e.clone(),
                 (None, Some(StopReason::NumericalFailure { reason, age_yr, .. })) =>
@@ -45,10 +78,49 @@ fn main() {
             }
         );
     }
+    // Markdown: counts overall, then per total mass.
+    let labels: Vec<&String> = rep.counts.keys().collect();
+    println!();
     println!(
-        "counts: {:?}  ({} runs, {:.1} s)",
-        rep.counts,
+        "{} runs, {:.1} s wall on {} threads",
         rep.points.len(),
-        t.elapsed().as_secs_f64()
+        wall,
+        pool.current_num_threads()
     );
+    println!();
+    println!("| outcome | runs |");
+    println!("|---|---:|");
+    for (k, v) in &rep.counts {
+        println!("| {k} | {v} |");
+    }
+    println!();
+    let mut per_mass: BTreeMap<u64, BTreeMap<&str, usize>> = BTreeMap::new();
+    for p in &rep.points {
+        let m = p.planet.mass_mearth.unwrap_or(f64::NAN);
+        *per_mass
+            .entry(m.to_bits())
+            .or_default()
+            .entry(p.outcome.as_str())
+            .or_insert(0) += 1;
+    }
+    let mut masses: Vec<f64> = per_mass.keys().map(|b| f64::from_bits(*b)).collect();
+    masses.sort_by(f64::total_cmp);
+    print!("| M [M⊕] |");
+    for l in &labels {
+        print!(" {l} |");
+    }
+    println!();
+    print!("|---:|");
+    for _ in &labels {
+        print!("---:|");
+    }
+    println!();
+    for m in masses {
+        let row = &per_mass[&m.to_bits()];
+        print!("| {m} |");
+        for l in &labels {
+            print!(" {} |", row.get(l.as_str()).copied().unwrap_or(0));
+        }
+        println!();
+    }
 }

@@ -66,9 +66,9 @@ impl OuterBoundary for Guillot10Boundary {
         Ok(Boundary {
             ln_p: b.ln_p,
             ln_t: b.ln_t,
-            d_ln_p_d_ln_l: b.d_ln_p_d_ln_l,
+            d_ln_p_d_l: b.d_ln_p_d_l,
             d_ln_p_d_ln_r: b.d_ln_p_d_ln_r,
-            d_ln_t_d_ln_l: b.d_ln_t_d_ln_l,
+            d_ln_t_d_l: b.d_ln_t_d_l,
             d_ln_t_d_ln_r: b.d_ln_t_d_ln_r,
             r_photo_cm: input.r_cm,
             r_visible_cm: input.r_cm,
@@ -95,7 +95,7 @@ impl OuterBoundary for Guillot10Boundary {
             .map_err(|e| self.err(input, e))?;
         let ph = self
             .0
-            .photospheres(&ai, &ab, eos, kap)
+            .photospheres_allow_interior(&ai, &ab, eos, kap)
             .map_err(|e| self.err(input, e))?;
         Ok(Boundary {
             r_photo_cm: ph.thermal.r_cm,

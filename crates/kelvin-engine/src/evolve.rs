@@ -40,9 +40,11 @@ pub struct HistoryRow {
     pub visible_radius_rearth: f64,
     /// Core radius [R⊕].
     pub core_radius_rearth: f64,
-    /// Effective temperature (T_int⁴ + T_eq⁴)^¼ [K].
+    /// Effective temperature (T_int⁴ + T_eq⁴)^¼ [K], with T_int⁴ signed (see `t_int_k`).
     pub t_eff_k: f64,
-    /// Intrinsic temperature (L / 4πσR²)^¼ at R(τ = 2/3) [K].
+    /// Intrinsic temperature (L / 4πσR²)^¼ at R(τ = 2/3) [K], signed with the net flux:
+    /// a net inward flux through the surface (L < 0, the envelope heated by the irradiated
+    /// outer layers, e.g. as it decompresses under mass loss) is reported as −|T_int⁴|^¼.
     pub t_int_k: f64,
     /// Equilibrium temperature [K].
     pub t_eq_k: f64,
@@ -397,7 +399,9 @@ fn make_row(
     let m_p = model.m_total_g();
     let r_photo = sys.boundary.r_photo_cm;
     let l_int = model.l[0];
-    let t_int = (l_int.max(0.0) / (4.0 * PI * SIGMA_SB_CGS * r_photo * r_photo)).powf(0.25);
+    // Signed T_int⁴ = L/(4πσR²); T_int carries the sign of the flux.
+    let t_int4 = l_int / (4.0 * PI * SIGMA_SB_CGS * r_photo * r_photo);
+    let t_int = t_int4.signum() * t_int4.abs().powf(0.25);
     let t_eq = sys.boundary.t_eq_k;
     HistoryRow {
         model_number: number,
@@ -411,7 +415,7 @@ fn make_row(
         boundary_radius_rearth: model.r_surface_cm() / R_EARTH_CGS,
         visible_radius_rearth: sys.boundary.r_visible_cm / R_EARTH_CGS,
         core_radius_rearth: model.r_core_cm / R_EARTH_CGS,
-        t_eff_k: (t_int.powi(4) + t_eq.powi(4)).powf(0.25),
+        t_eff_k: (t_int4 + t_eq.powi(4)).max(0.0).powf(0.25),
         t_int_k: t_int,
         t_eq_k: t_eq,
         l_int_erg_s: l_int,
@@ -601,9 +605,9 @@ fn secant_on_entropy(
 /// static model that exists but cannot be converged. Every other end — including numerical
 /// failure after the retry budget — is a [`StopReason`] in the summary.
 ///
-/// With the default initial state and no mass loss, a run that ends as a numerical failure
-/// or an unbound envelope is restarted from a colder static envelope (up to four times,
-/// 1 k_B/baryon colder each); the observer then sees only the kept attempt, and the
+/// With the default initial state, a run that ends as a numerical failure (or, without mass
+/// loss, as an unbound envelope) is restarted from a colder static envelope (up to four
+/// times, 1 k_B/baryon colder each); the observer then sees only the kept attempt, and the
 /// summary's `initial_entropy_kb` is that attempt's.
 pub fn evolve(
     spec: &PlanetSpec,
@@ -708,10 +712,11 @@ pub fn evolve(
     // entropy. A start that the evolution cannot follow — very thin envelopes blown up by
     // the heat of the core within years, ending as a numerical failure or an unbound
     // envelope — is replaced by the static envelope `COOLER_RESTART_STEP_KB` colder, up to
-    // `COOLER_RESTARTS` times. With mass loss the unbound stop is physics (boil-off) and
-    // nothing is restarted.
-    let restart_cooler =
-        matches!(spec.initial, InitialState::Default) && !(spec.mass_loss && phys.escape.is_some());
+    // `COOLER_RESTARTS` times. With mass loss the unbound stop is physics (boil-off) and is
+    // kept; only a numerical failure is restarted (thin envelopes at low irradiation, where
+    // mass loss is negligible, blown up by the core's heat within years of the hot start).
+    let with_mass_loss = spec.mass_loss && phys.escape.is_some();
+    let restart_cooler = matches!(spec.initial, InitialState::Default);
     if !restart_cooler {
         return evolve_from(&run, sm, s0_kb, observer, t0);
     }
@@ -724,10 +729,11 @@ pub fn evolve(
     loop {
         let mut buffer = BufferedObserver::new(&*observer);
         let summary = evolve_from(&run, sm, s_kb, &mut buffer, t0)?;
-        let failed = matches!(
-            summary.stop,
-            StopReason::NumericalFailure { .. } | StopReason::EnvelopeUnbound { .. }
-        );
+        let failed = match summary.stop {
+            StopReason::NumericalFailure { .. } => true,
+            StopReason::EnvelopeUnbound { .. } => !with_mass_loss,
+            _ => false,
+        };
         let next = if failed && restarts < COOLER_RESTARTS {
             next_cooler_start(&set, s_kb, s_floor, r_max_evolution_cm)
         } else {
@@ -1175,7 +1181,12 @@ fn extrapolated_rate(mdot_now: f64, slope: f64, dt: f64) -> f64 {
 /// make the time step track the mass removed, not the thermal evolution (this held Δt near
 /// 1e6 yr for the whole mass-loss phase of the benchmark). The outermost 2 % of the
 /// envelope mass, where mass removal and remeshing act, is left out.
-fn change_ratio(c: &Controls, old: &Model, new: &Model, dm_removed: f64) -> f64 {
+///
+/// The surface-luminosity change is relative to max(|L_old|, `l_floor`): L may pass through
+/// zero (net inward heating through the surface under mass loss), where a purely relative
+/// change is meaningless; `l_floor` is [`L_CHANGE_FLOOR_IRRADIATION`] of the absorbed
+/// stellar luminosity, below which changes of L hardly move the boundary temperature.
+fn change_ratio(c: &Controls, old: &Model, new: &Model, dm_removed: f64, l_floor: f64) -> f64 {
     // Exterior mass of each zone centre.
     let ext = |m: &Model| -> Vec<f64> {
         let mut q = Vec::with_capacity(m.n());
@@ -1211,13 +1222,18 @@ fn change_ratio(c: &Controls, old: &Model, new: &Model, dm_removed: f64) -> f64 
         dlnt = dlnt.max((new.ln_t[k] - t_old).abs());
     }
     let dlnr = (old.ln_r[0] - new.ln_r[0]).abs();
-    let dl = (old.l[0] - new.l[0]).abs() / old.l[0].abs().max(1e-30);
+    let dl = (old.l[0] - new.l[0]).abs() / old.l[0].abs().max(l_floor).max(1e-30);
     let dmenv = dm_removed / old.m_env_g();
     (dlnt / c.dt_target_dln_t)
         .max(dlnr / c.dt_target_dln_r)
         .max(dl / c.dt_target_dl)
         .max(dmenv / c.dt_target_dm_env)
 }
+
+/// Floor of the luminosity scale of the time-step control, as a fraction of the absorbed
+/// stellar luminosity 4πR²σT_eq⁴ (see [`change_ratio`]): a change of L by 1 % of it moves
+/// T_b⁴ by about 1 % of the irradiation term (Guillot 2010 eq. 49).
+const L_CHANGE_FLOOR_IRRADIATION: f64 = 1e-2;
 
 type Attempt = (Model, System, usize, f64, f64);
 
@@ -1246,9 +1262,6 @@ impl StepFailure {
                 source: kelvin_api::KapError::OutOfDomain { .. },
                 ..
             } | PhysicsError::Boundary { .. }
-        ) || matches!(
-            e,
-            PhysicsError::BadValue { what, .. } if what.starts_with("surface luminosity L_1")
         );
         Self {
             msg: format!("{what}: {e}"),
@@ -1320,7 +1333,16 @@ fn attempt_step(
         Ok(mut res) => {
             solver::fill_photospheres(&ctx, &trial, &mut res.system)
                 .map_err(|e| StepFailure::physics("photospheres", &e))?;
-            let ratio = change_ratio(c, model, &trial, removed);
+            // 4πR²σT_eq⁴: the stellar luminosity the planet absorbs and re-emits.
+            let r = trial.r_surface_cm();
+            let l_irr = 4.0 * PI * r * r * SIGMA_SB_CGS * res.system.boundary.t_eq_k.powi(4);
+            let ratio = change_ratio(
+                c,
+                model,
+                &trial,
+                removed,
+                L_CHANGE_FLOOR_IRRADIATION * l_irr,
+            );
             Ok((trial, res.system, res.iterations, removed, ratio))
         }
         Err(NewtonFailure::Physics(e)) => Err(StepFailure::physics("physics", &e)),
@@ -1337,14 +1359,6 @@ fn attempt_step(
         Err(NewtonFailure::NonFinite) => Err(StepFailure::numerical(
             "non-finite Newton correction".into(),
         )),
-        Err(NewtonFailure::SurfaceLuminosityToZero { residual }) => Err(StepFailure {
-            msg: format!(
-                "outer boundary: the envelope needs net inward heating through its surface \
-                 (Newton drives L_1 to <= 0, residual {residual:.3e}); the atmosphere \
-                 T_int^4 = L/(4 pi sigma R^2) requires L_1 > 0"
-            ),
-            domain: true,
-        }),
     }
 }
 

@@ -11,7 +11,9 @@ use std::sync::Arc;
 /// What the outer boundary is evaluated at.
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct BoundaryInput {
-    /// Intrinsic luminosity at the top of the envelope, L₁ [erg s⁻¹].
+    /// Net intrinsic luminosity at the top of the envelope, L₁ [erg s⁻¹], outward positive;
+    /// negative when the envelope is heated through its surface (T_int⁴ = L/(4πσR²) < 0,
+    /// e.g. outer layers decompressing under mass loss). Boundaries must accept either sign.
     pub l_erg_s: f64,
     /// Radius of the top face of the outermost zone [cm].
     pub r_cm: f64,
@@ -36,12 +38,12 @@ pub struct Boundary {
     pub ln_p: f64,
     /// ln T_b [K].
     pub ln_t: f64,
-    /// ∂ ln P_b / ∂ ln L.
-    pub d_ln_p_d_ln_l: f64,
+    /// ∂ ln P_b / ∂L [(erg s⁻¹)⁻¹] (with respect to L itself, regular at L = 0).
+    pub d_ln_p_d_l: f64,
     /// ∂ ln P_b / ∂ ln R.
     pub d_ln_p_d_ln_r: f64,
-    /// ∂ ln T_b / ∂ ln L.
-    pub d_ln_t_d_ln_l: f64,
+    /// ∂ ln T_b / ∂L [(erg s⁻¹)⁻¹] (with respect to L itself, regular at L = 0).
+    pub d_ln_t_d_l: f64,
     /// ∂ ln T_b / ∂ ln R.
     pub d_ln_t_d_ln_r: f64,
     /// Radius at thermal optical depth τ = 2/3 (the reported planet radius) [cm].
@@ -72,6 +74,9 @@ pub trait OuterBoundary: Send + Sync {
     /// The τ = 2/3 and τ_v = 1 levels above a solved boundary, written into a copy of it
     /// (`r_photo_cm`, `r_visible_cm`, `p_visible`, `t_visible_k`). Called once per accepted
     /// model, not inside Newton. The default takes the boundary itself for both levels.
+    /// A τ_v = 1 level below the boundary (`p_visible` > P_b) that the atmosphere model
+    /// cannot reach may be returned with NaN `r_visible_cm` and `t_visible_k`: the engine
+    /// then takes them from the envelope model at P = `p_visible`.
     fn photospheres(
         &self,
         input: &BoundaryInput,

@@ -163,6 +163,8 @@ pub struct FaceTransport {
     pub grad: f64,
     /// Convective (∇_rad > ∇_ad).
     pub convective: bool,
+    /// ∂∇_rad/∂L at the face [(erg s⁻¹)⁻¹] (∇_rad = this × L; KWW eq. 5.28). 0 at face 0.
+    pub grad_rad_per_l: f64,
 }
 
 /// Residuals and Jacobian blocks of the whole system at one state.
@@ -204,10 +206,12 @@ pub fn eval_boundary(
     m_total: f64,
 ) -> Result<Boundary, PhysicsError> {
     let bid = ctx.phys.boundary.id();
-    if !(l0.is_finite() && l0 > 0.0) {
+    // L_1 may be of either sign: L_1 < 0 is a net inward flux through the surface (see
+    // `BoundaryInput::l_erg_s`); the boundary reports where T⁴ ≤ 0 makes that impossible.
+    if !l0.is_finite() {
         return Err(PhysicsError::BadValue {
             component: bid,
-            what: "surface luminosity L_1 (must be > 0 for the atmosphere)",
+            what: "surface luminosity L_1",
             value: l0,
         });
     }
@@ -229,9 +233,9 @@ pub fn eval_boundary(
     for (what, value) in [
         ("ln_p", b.ln_p),
         ("ln_t", b.ln_t),
-        ("d_ln_p_d_ln_l", b.d_ln_p_d_ln_l),
+        ("d_ln_p_d_l", b.d_ln_p_d_l),
         ("d_ln_p_d_ln_r", b.d_ln_p_d_ln_r),
-        ("d_ln_t_d_ln_l", b.d_ln_t_d_ln_l),
+        ("d_ln_t_d_l", b.d_ln_t_d_l),
         ("d_ln_t_d_ln_r", b.d_ln_t_d_ln_r),
     ] {
         if !value.is_finite() {
@@ -260,13 +264,19 @@ pub fn fill_photospheres(
         bond_albedo: ctx.albedo,
         guess: Some((sys.boundary.ln_p, sys.boundary.ln_t)),
     };
-    let b = ctx.phys.boundary.photospheres(
+    let mut b = ctx.phys.boundary.photospheres(
         &input,
         &sys.boundary,
         ctx.phys.eos.as_ref(),
         ctx.phys.opacity.as_ref(),
         ctx.comp,
     )?;
+    if (b.r_visible_cm.is_nan() || b.t_visible_k.is_nan()) && b.p_visible > b.ln_p.exp() {
+        if let Some((r, t)) = interior_level(model, b.ln_p, b.ln_t, b.p_visible.ln()) {
+            b.r_visible_cm = r;
+            b.t_visible_k = t;
+        }
+    }
     for (what, value) in [
         ("r_photo_cm", b.r_photo_cm),
         ("r_visible_cm", b.r_visible_cm),
@@ -283,6 +293,33 @@ pub fn fill_photospheres(
     }
     sys.boundary = b;
     Ok(())
+}
+
+/// Radius [cm] and temperature [K] of the envelope model at pressure `ln_p_target` below
+/// the boundary (ln P_b, ln T_b at r = R): linear in ln P between the boundary and the zone
+/// centres (radius of a zone centre: the cube-root mean of its faces' r³). `None` beyond
+/// the base zone's centre.
+fn interior_level(model: &Model, ln_p_b: f64, ln_t_b: f64, ln_p_target: f64) -> Option<(f64, f64)> {
+    let n = model.n();
+    let r_centre = |k: usize| -> f64 {
+        let top = (3.0 * model.ln_r[k]).exp();
+        let bot = if k + 1 < n {
+            (3.0 * model.ln_r[k + 1]).exp()
+        } else {
+            model.r_core_cm.powi(3)
+        };
+        (0.5 * (top + bot)).cbrt()
+    };
+    let (mut p0, mut r0, mut t0) = (ln_p_b, model.ln_r[0].exp(), ln_t_b);
+    for k in 0..n {
+        let (p1, r1, t1) = (model.ln_p[k], r_centre(k), model.ln_t[k]);
+        if ln_p_target <= p1 && p1 > p0 {
+            let w = ((ln_p_target - p0) / (p1 - p0)).clamp(0.0, 1.0);
+            return Some((r0 + w * (r1 - r0), (t0 + w * (t1 - t0)).exp()));
+        }
+        (p0, r0, t0) = (p1, r1, t1);
+    }
+    None
 }
 
 /// Assembles residuals and (if `jac`) the Jacobian at the model's state.
@@ -419,10 +456,11 @@ pub fn assemble(ctx: &Context<'_>, model: &Model, jac: bool) -> Result<System, P
             f[0][3] = model.ln_t[0] - bnd.ln_t;
             if jac {
                 b[0][2][2] = 1.0;
-                b[0][2][1] = -(p_b / xp) * bnd.d_ln_p_d_ln_l * ls / model.l[0];
+                // Unknown 1 is L_0/L_s: ∂/∂(L_0/L_s) = L_s ∂/∂L (regular at L_0 = 0).
+                b[0][2][1] = -(p_b / xp) * bnd.d_ln_p_d_l * ls;
                 b[0][2][0] = -(p_b * bnd.d_ln_p_d_ln_r - 4.0 * dph) / xp;
                 b[0][3][3] = 1.0;
-                b[0][3][1] = -bnd.d_ln_t_d_ln_l * ls / model.l[0];
+                b[0][3][1] = -bnd.d_ln_t_d_l * ls;
                 b[0][3][0] = -bnd.d_ln_t_d_ln_r;
             }
             faces[0] = FaceTransport {
@@ -430,6 +468,7 @@ pub fn assemble(ctx: &Context<'_>, model: &Model, jac: bool) -> Result<System, P
                 grad_ad: z.grad_ad,
                 grad: f64::NAN,
                 convective: false,
+                grad_rad_per_l: 0.0,
             };
         } else {
             let zu = &zones[k - 1];
@@ -486,6 +525,7 @@ pub fn assemble(ctx: &Context<'_>, model: &Model, jac: bool) -> Result<System, P
                 grad_ad: gad,
                 grad,
                 convective,
+                grad_rad_per_l: c_rad,
             };
         }
     }
@@ -502,19 +542,25 @@ pub fn assemble(ctx: &Context<'_>, model: &Model, jac: bool) -> Result<System, P
     })
 }
 
-/// Largest fractional decrease of the surface luminosity L_1 in one Newton iteration (the
-/// correction vector is scaled down to respect it; the outer boundary needs L_1 > 0).
-pub const SURFACE_L_MAX_DROP: f64 = 0.9;
+/// Largest change of a face luminosity L_k in one Newton iteration, in units of
+/// max(|L_k|, L_s) (the correction vector is scaled down to respect it). L enters the
+/// residuals almost linearly (energy rows; ∇_rad ∝ L; Guillot 2010 eq. 49 is linear in
+/// T_int⁴ ∝ L) and may change sign (net inward heating through the surface), so the limit
+/// only guards against wild first iterates. At 0.5 (and still at 2) a start whose L must
+/// move by tens to hundreds of L_s (the first step with mass loss, where the surface flux
+/// turns inward) needed more iterations than allowed while the step-length control shrank
+/// every other correction with it.
+pub const NEWTON_L_MAX_CHANGE: f64 = 10.0;
+
+/// Largest step of a negative radiative gradient ∇_rad = c L in one Newton iteration (see
+/// the interior-flux limiter in [`newton`]).
+pub const NEWTON_NEGATIVE_GRAD_STEP: f64 = 0.5;
 
 /// A Newton iteration whose residual is above this fraction of the previous one made no
 /// progress (see the step-length control in [`newton`]).
 pub const NEWTON_NO_PROGRESS: f64 = 0.9;
 /// Smallest step-length factor of the Newton step-length control.
 pub const NEWTON_MIN_TRUST: f64 = 1.0 / 64.0;
-
-/// Consecutive Newton iterations with the L_1 limiter ([`SURFACE_L_MAX_DROP`]) active after
-/// which the solve gives up as [`NewtonFailure::SurfaceLuminosityToZero`].
-pub const SURFACE_L_CAPPED_ITERATIONS: usize = 4;
 
 /// A Newton iterate whose scaled residual is below this fraction of `tol_residual` and no
 /// longer decreasing is accepted whatever the size of the correction (see [`newton`]).
@@ -605,14 +651,6 @@ pub enum NewtonFailure {
     },
     /// A non-finite correction.
     NonFinite,
-    /// Newton drove the surface luminosity L_1 towards zero or below for
-    /// [`SURFACE_L_CAPPED_ITERATIONS`] iterations in a row: the envelope needs net inward
-    /// heating through its surface, which the outer boundary (T_int⁴ = L/(4πσR²) ≥ 0)
-    /// cannot represent.
-    SurfaceLuminosityToZero {
-        /// Largest residual at the last iteration.
-        residual: f64,
-    },
 }
 
 /// Result of a converged Newton solve.
@@ -649,7 +687,6 @@ pub fn newton(
     let mut last_res = f64::INFINITY;
     let mut prev_res = f64::INFINITY;
     let mut trust: f64 = 1.0;
-    let mut l0_capped = 0usize;
     for iter in 0..=set.max_iterations {
         let sys = assemble(ctx, model, true).map_err(NewtonFailure::Physics)?;
         let res = scaled_residual(&sys);
@@ -663,12 +700,14 @@ pub fn newton(
             && res < set.tol_residual.sqrt()
             && last_corr < set.tol_correction.sqrt()
             && res > 0.5 * last_res;
-        // Or the residual is a decade below its tolerance and full Newton corrections no
-        // longer reduce it: the corrections then move along a near-null direction of the
-        // Jacobian (L in a nearly isothermal radiative layer, where ∇_rad ≪ ∇_ad and L
-        // hardly changes any residual) and every iterate satisfies the equations.
-        let stalled =
-            iter >= 2 && res < STALLED_RESIDUAL_FRACTION * set.tol_residual && res > 0.1 * last_res;
+        // Or the residual is a decade below its tolerance: every equation then holds to that
+        // accuracy whatever the size of the last correction. Corrections need not shrink
+        // there: they move along near-null directions of the Jacobian (L in a nearly
+        // isothermal radiative layer, where ∇_rad ≪ ∇_ad and L hardly changes any
+        // residual), and one more step from such a state can even leave it (L near zero at
+        // the core at tiny Δt, where the Schwarzschild switch to ∇ = ∇_rad < 0 multiplies
+        // the transport residual by ~1e9: Newton then cycled between the two).
+        let stalled = iter >= 1 && res < STALLED_RESIDUAL_FRACTION * set.tol_residual;
         if (res < set.tol_residual && last_corr < set.tol_correction.sqrt())
             || (last_corr < set.tol_correction && res < set.tol_residual.sqrt())
             || floor
@@ -685,8 +724,8 @@ pub fn newton(
         last_res = res;
         let mut d: Vec<[f64; 4]> = sys.f.iter().map(|r| [-r[0], -r[1], -r[2], -r[3]]).collect();
         blocktri::solve(&sys.a, &sys.b, &sys.c, &mut d).map_err(NewtonFailure::Singular)?;
-        // Damping: keep every log correction within max_dln, and L changes within half of
-        // max(|L|, L_s).
+        // Damping: keep every log correction within max_dln, and L changes within
+        // NEWTON_L_MAX_CHANGE · max(|L|, L_s).
         // Step-length control: a correction that did not reduce the residual halves the
         // length of the next one (down to NEWTON_MIN_TRUST); progress restores it. This
         // breaks the two-cycles Newton falls into where ∇_ad changes steeply with T (the
@@ -707,7 +746,7 @@ pub fn newton(
                     return Err(NewtonFailure::NonFinite);
                 }
                 let lim = if i == 1 {
-                    0.5 * (model.l[k].abs() / ls).max(1.0)
+                    NEWTON_L_MAX_CHANGE * (model.l[k].abs() / ls).max(1.0)
                 } else {
                     set.max_dln
                 };
@@ -722,17 +761,23 @@ pub fn newton(
                 }
             }
         }
-        // The atmosphere needs L_1 > 0: let one iteration lower L_1 by at most a factor
-        // 1/(1 − SURFACE_L_MAX_DROP).
-        let dl0 = d[0][1] * ls;
-        if dl0 < 0.0 && model.l[0] > 0.0 && alpha * dl0 < -SURFACE_L_MAX_DROP * model.l[0] {
-            alpha = SURFACE_L_MAX_DROP * model.l[0] / -dl0;
-            l0_capped += 1;
-            if l0_capped >= SURFACE_L_CAPPED_ITERATIONS {
-                return Err(NewtonFailure::SurfaceLuminosityToZero { residual: res });
+        // Inward flux in the interior: a face whose L turns negative is radiative with
+        // ∇ = ∇_rad < 0 (Schwarzschild), and deep in the envelope, where κ P / T⁴ is large,
+        // ∇_rad = c L is of order −1e5…−1e9 for L ~ −L_s: a linear step that overshoots a
+        // near-zero L there (the base face at the first tiny time steps) multiplies the
+        // transport residual by that. One iteration may lower L_k only down to
+        // min(2 L_k, 0) − NEWTON_NEGATIVE_GRAD_STEP / c_k, i.e. ∇_rad by at most
+        // NEWTON_NEGATIVE_GRAD_STEP below min(2 ∇_rad, 0).
+        for k in 1..n {
+            let c_k = sys.faces[k].grad_rad_per_l;
+            let dl = d[k][1] * ls;
+            if !(c_k.is_finite() && c_k > 0.0 && dl < 0.0) {
+                continue;
             }
-        } else {
-            l0_capped = 0;
+            let floor = (2.0 * model.l[k]).min(0.0) - NEWTON_NEGATIVE_GRAD_STEP / c_k;
+            if model.l[k] > floor && model.l[k] + alpha * dl < floor {
+                alpha = (model.l[k] - floor) / -dl;
+            }
         }
         for k in 0..n {
             model.ln_r[k] += alpha * d[k][0];

@@ -30,7 +30,8 @@ pub struct SweepGrid {
 impl Default for SweepGrid {
     fn default() -> Self {
         Self {
-            mass_mearth: vec![1.0, 3.0, 10.0, 30.0, 100.0],
+            // 1–100 M⊕ and up to 11 M_J (≈ 3500 M⊕): the domain the engine promises to cover.
+            mass_mearth: vec![1.0, 3.0, 10.0, 30.0, 100.0, 300.0, 1000.0, 3500.0],
             f_env: vec![1e-4, 1e-3, 1e-2, 0.1, 0.5, 0.9],
             flux_fearth: vec![0.1, 10.0, 1000.0, 1e4],
             core_kind: vec![CoreKind::Rocky, CoreKind::IceRock],

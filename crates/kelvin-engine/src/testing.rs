@@ -160,7 +160,8 @@ impl OuterBoundary for GreyBoundary {
             });
         }
         let ln_t = 0.25 * t4.ln();
-        let d_ln_t_d_ln_l = 0.25 * x / t4;
+        // ∂ ln T/∂L = ¼ · ¾ (τ + ⅔) / (4πσR² T⁴), regular at L = 0.
+        let d_ln_t_d_l = 0.25 * 0.75 * (tau + 2.0 / 3.0) / (4.0 * PI * SIGMA_SB_CGS * r * r) / t4;
         let d_ln_t_d_ln_r = -0.5 * x / t4;
         let (lk0, a, b) = POWER_LAW_KAPPA;
         let g = G_CGS * input.m_g / (r * r);
@@ -168,9 +169,9 @@ impl OuterBoundary for GreyBoundary {
         Ok(Boundary {
             ln_p,
             ln_t,
-            d_ln_p_d_ln_l: -b * d_ln_t_d_ln_l / (1.0 + a),
+            d_ln_p_d_l: -b * d_ln_t_d_l / (1.0 + a),
             d_ln_p_d_ln_r: (-2.0 - b * d_ln_t_d_ln_r) / (1.0 + a),
-            d_ln_t_d_ln_l,
+            d_ln_t_d_l,
             d_ln_t_d_ln_r,
             r_photo_cm: r,
             r_visible_cm: r,

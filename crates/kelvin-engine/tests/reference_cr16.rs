@@ -196,3 +196,42 @@ fn thin_envelopes_at_0p1_fearth_within_5_percent() {
         assert!(w[1].star_age > w[0].star_age);
     }
 }
+
+/// CR16 §3.2: Kepler-36b (4.45 M⊕ with a 22 % envelope on an Earth-like core at 0.1153 AU
+/// from a 1.071 M☉, 2.91 L☉ host, the Sun's XUV history as CR16 §2.3 take it) loses its
+/// envelope to photo-evaporation. The envelope's surface flux turns inward when mass loss
+/// starts (the decompressing outer layers are heated through the surface): the run must
+/// follow it to a bare core rather than stop at the boundary.
+#[test]
+fn kepler_36b_loses_its_envelope() {
+    use kelvin_planet as kp;
+    let spec = PlanetSpec {
+        a_au: Some(0.1153),
+        flux_fearth: None,
+        mass_loss: true,
+        max_age_yr: 1e10,
+        ..PlanetSpec::with_total_mass(4.45, 0.22)
+    };
+    let mut phys = tables().physics_for(&spec).unwrap();
+    let host = kp::Host::new(kp::HostParams {
+        mass_msun: 1.071,
+        luminosity: kp::LuminosityHistory::Constant { l_bol_lsun: 2.91 },
+        xuv_scaling: kp::XuvScaling::Solar,
+        ..kp::HostParams::default()
+    })
+    .unwrap();
+    phys.host = std::sync::Arc::new(kelvin_engine::adapters::PlanetHost(host));
+    let mut rec = HistoryRecorder::default();
+    let s = evolve(&spec, &phys, &Controls::default(), &mut rec).unwrap();
+    println!("Kepler-36b: {:?} after {} steps", s.stop, s.steps);
+    assert!(
+        matches!(s.stop, StopReason::EnvelopeStripped { .. }),
+        "{:?}",
+        s.stop
+    );
+    // The net surface flux did turn inward on the way (T_int reported negative).
+    assert!(rec
+        .rows
+        .iter()
+        .any(|r| r.l_int_erg_s < 0.0 && r.t_int_k < 0.0));
+}

@@ -180,6 +180,23 @@ fn analytic_jacobian_matches_finite_differences_block_by_block() {
         ..ctx
     };
     fd_check(&ctx_static, &model);
+
+    // A net inward surface flux (L < 0 in the outer zones, L_1 = 0 at the top): the
+    // boundary partials are taken with respect to L itself, so the FD check holds through
+    // and across L = 0 (the perturbations ±h L_s move L_1 to either side of zero).
+    let mut inward = model.clone();
+    let l_ref = model.l[0].abs();
+    for k in 0..inward.n() / 4 {
+        inward.l[k] = -0.3 * l_ref * (k as f64 / 10.0);
+    }
+    let ctx_inward = Context {
+        l_scale: l_ref,
+        ..ctx
+    };
+    assert_eq!(inward.l[0], 0.0);
+    fd_check(&ctx_inward, &inward);
+    inward.l[0] = -0.2 * l_ref;
+    fd_check(&ctx_inward, &inward);
 }
 
 fn standin_spec(mass_loss: bool) -> PlanetSpec {

@@ -337,6 +337,88 @@ fn boundary_partials_match_finite_differences() {
     }
 }
 
+/// 4πσR² of [`sub_neptune`] [cm² erg s⁻¹ K⁻⁴ cm⁻²]: T_int⁴ = L / this.
+fn sub_neptune_area_sigma() -> f64 {
+    let r = sub_neptune(0.0).r_cm;
+    4.0 * PI * SIGMA_SB_CGS * r * r
+}
+
+#[test]
+fn net_inward_flux_follows_guillot_eq_49_with_negative_t_int4() {
+    // Guillot (2010) Eq. 49 is linear in T_int⁴: T⁴ = ¾ T_int⁴ (⅔ + τ) + T⁴(T_int = 0). With
+    // a constant κ the fixed-τ boundary is P_b = g τ_b / κ (column τ = κP/g) and T_b is that
+    // T⁴ at γ = κ_v/κ, for either sign of T_int⁴, as long as T⁴ > 0.
+    let atm = Guillot10::new(Guillot10Params::default()).unwrap();
+    let eos = IdealGas { mu: MU };
+    let kappa = 0.01;
+    let tau = 2.0 / 3.0;
+    let t_eq4 = 900f64.powi(4);
+    for frac in [-0.5, -0.1, 0.0, 0.2] {
+        let t_int4 = frac * t_eq4;
+        let input = sub_neptune(t_int4 * sub_neptune_area_sigma());
+        let bc = atm.boundary(&input, &eos, &ConstKappa(kappa)).unwrap();
+        let irradiated = temperature(tau, 4e-3 / kappa, 0.0, 900.0)
+            .unwrap()
+            .t_k
+            .powi(4);
+        let t4 = 0.75 * t_int4 * (2.0 / 3.0 + tau) + irradiated;
+        assert_relative_eq!(bc.t_k(), t4.powf(0.25), max_relative = 1e-12);
+        assert_relative_eq!(bc.p_dyn_cm2(), bc.g_cgs * tau / kappa, max_relative = 1e-12);
+        // T_int is reported with the sign of the flux.
+        assert_relative_eq!(
+            bc.t_int_k,
+            frac.signum() * (frac.abs() * t_eq4).powf(0.25),
+            max_relative = 1e-12
+        );
+    }
+    // An inward flux the irradiation cannot carry (T⁴ ≤ 0 at τ_b) is a clear error: at
+    // γ = 0.4, τ = ⅔ the irradiation bracket of Eq. 49 is below 2, so T_int⁴ = −2 T_eq⁴
+    // (¾ T_int⁴ (⅔ + τ) = −2 T_eq⁴) outweighs ¾ T_eq⁴ B.
+    let input = sub_neptune(-2.0 * t_eq4 * sub_neptune_area_sigma());
+    assert!(matches!(
+        atm.boundary(&input, &eos, &ConstKappa(kappa)),
+        Err(AtmError::NoTemperature { .. })
+    ));
+}
+
+#[test]
+fn boundary_l_partials_are_regular_through_zero_flux() {
+    // ∂(ln P_b, ln T_b)/∂L against central differences in L itself, for outward, zero and
+    // inward net fluxes, with a P- and T-dependent opacity (Rogers & Seager 2010 power law).
+    let atm = Guillot10::new(Guillot10Params {
+        tau_boundary: 2.0,
+        ..Guillot10Params::default()
+    })
+    .unwrap();
+    let eos = IdealGas { mu: MU };
+    let kap = PowerLawKappa::rogers_seager10(MU);
+    let t_eq4 = 900f64.powi(4);
+    let l_unit = 0.1 * t_eq4 * sub_neptune_area_sigma();
+    for frac in [1.0, 0.01, 0.0, -0.01, -1.0, -3.0] {
+        let l = frac * l_unit;
+        let bc = atm.boundary(&sub_neptune(l), &eos, &kap).unwrap();
+        let h = 1e-4 * l_unit;
+        let up = atm.boundary(&sub_neptune(l + h), &eos, &kap).unwrap();
+        let dn = atm.boundary(&sub_neptune(l - h), &eos, &kap).unwrap();
+        let fd_p = (up.ln_p - dn.ln_p) / (2.0 * h);
+        let fd_t = (up.ln_t - dn.ln_t) / (2.0 * h);
+        let scale = 1.0 / l_unit;
+        assert!(
+            (bc.d_ln_p_d_l - fd_p).abs() < 1e-7 * scale,
+            "L = {l:e}: dlnP/dL {} vs FD {fd_p}",
+            bc.d_ln_p_d_l
+        );
+        assert!(
+            (bc.d_ln_t_d_l - fd_t).abs() < 1e-7 * scale,
+            "L = {l:e}: dlnT/dL {} vs FD {fd_t}",
+            bc.d_ln_t_d_l
+        );
+        // T_b grows with L on either side of zero.
+        assert!(bc.d_ln_t_d_l > 0.0);
+        assert_relative_eq!(bc.d_ln_t_d_ln_l, l * bc.d_ln_t_d_l, max_relative = 1e-14);
+    }
+}
+
 #[test]
 fn boundary_with_a_guess_reaches_the_same_point() {
     let atm = Guillot10::new(Guillot10Params::default()).unwrap();
@@ -362,7 +444,7 @@ fn boundary_rejects_bad_input_and_propagates_opacity_errors() {
         ),
         ("m_g", |i| i.m_g = 0.0),
         ("r_cm", |i| i.r_cm = f64::NAN),
-        ("l_erg_s", |i| i.l_erg_s = -1e20),
+        ("l_erg_s", |i| i.l_erg_s = f64::NAN),
         ("t_eq_k", |i| i.t_eq_k = f64::INFINITY),
     ] {
         let mut input = sub_neptune(1e24);

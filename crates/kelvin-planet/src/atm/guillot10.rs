@@ -24,8 +24,12 @@ pub struct GuillotT {
     pub d_ln_t4_d_ln_tau: f64,
     /// ∂ ln T⁴ / ∂ ln γ at fixed τ, T_int, T_eq.
     pub d_ln_t4_d_ln_gamma: f64,
-    /// ∂ ln T⁴ / ∂ ln(T_int⁴) = share of T⁴ carried by the intrinsic term.
+    /// ∂ ln T⁴ / ∂ ln(T_int⁴) = share of T⁴ carried by the intrinsic term (negative when
+    /// T_int⁴ < 0, a net inward flux).
     pub d_ln_t4_d_ln_t_int4: f64,
+    /// ∂ ln T⁴ / ∂ T_int⁴ \[K⁻⁴\] = ¾ (⅔ + τ) / T⁴: regular at T_int⁴ = 0, where the
+    /// logarithmic partial above carries no information about the slope.
+    pub d_ln_t4_d_t_int4: f64,
     /// ∂ ln T⁴ / ∂ ln(T_eq⁴) = share of T⁴ carried by the irradiation term.
     pub d_ln_t4_d_ln_t_eq4: f64,
 }
@@ -67,6 +71,12 @@ pub fn temperature(tau: f64, gamma: f64, t_int_k: f64, t_eq_k: f64) -> Result<Gu
 }
 
 /// As [`temperature`], but taking T_int⁴ and T_eq⁴ \[K⁴\] (inputs assumed checked).
+///
+/// T_int⁴ = F_int/σ may be negative (a net inward flux at the surface: the irradiated outer
+/// layers heating an envelope that decompresses as it loses mass): Eq. (49) is linear in
+/// T_int⁴, so the profile is defined wherever the total T⁴ stays positive, i.e. where the
+/// irradiation term outweighs the (negative) intrinsic one. T⁴ ≤ 0 is
+/// [`AtmError::NoTemperature`].
 pub(crate) fn temperature_t4(
     tau: f64,
     gamma: f64,
@@ -109,6 +119,7 @@ pub(crate) fn temperature_t4(
         d_ln_t4_d_ln_tau: tau * d_t4_d_tau / t4,
         d_ln_t4_d_ln_gamma: gamma * d_t4_d_gamma / t4,
         d_ln_t4_d_ln_t_int4: int_term / t4,
+        d_ln_t4_d_t_int4: 0.75 * (2.0 / 3.0 + tau) / t4,
         d_ln_t4_d_ln_t_eq4: irr_term / t4,
     })
 }

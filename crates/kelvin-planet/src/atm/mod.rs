@@ -9,8 +9,15 @@
 //! - T⁴ = T⁴_Guillot(τ_b; γ = κ_v / κ_th, T_int⁴ = L/(4πσR²), T_eq)   (Guillot 2010 Eq. 49)
 //!
 //! for (ln P_b, ln T_b) by Newton, the EOS and opacity being passed in as trait objects, and
-//! returns the partials ∂(ln P_b, ln T_b)/∂(ln L, ln R, ln M) from the implicit-function
-//! theorem on that system. [`Guillot10::photospheres`] integrates the atmosphere
+//! returns the partials ∂(ln P_b, ln T_b)/∂(L, ln R, ln M) from the implicit-function
+//! theorem on that system.
+//!
+//! The intrinsic luminosity L is signed: T_int⁴ = L/(4πσR²) < 0 is a net inward flux
+//! through the surface (an envelope whose irradiated outer layers are heated as it
+//! decompresses under mass loss). Eq. 49 is linear in T_int⁴, so such a boundary exists as
+//! long as the irradiation keeps T⁴ > 0 ([`AtmError::NoTemperature`] otherwise); the
+//! reported T_int is then −|T_int⁴|^¼ (the sign of the flux). The L partials are taken with
+//! respect to L itself, which is regular at L = 0 (the ln L ones are L times them). [`Guillot10::photospheres`] integrates the atmosphere
 //! (dr = −dτ/(κρ), dP/dτ = g/κ, T = T(τ)) from τ_b to the thermal photosphere τ = ⅔ (CR16's
 //! quoted radius) and to the visible photosphere τ_v = κ_v P / g = 1 (CR16 §2.3's R_p,
 //! P_photo, T_photo for the escape model).
@@ -44,8 +51,9 @@ pub enum AtmError {
         /// What it must satisfy.
         requirement: &'static str,
     },
-    /// T⁴(τ) came out non-positive or non-finite (e.g. T_int = T_eq = 0).
-    #[error("guillot10: no temperature at tau = {tau}, gamma = {gamma} (T_int^4 = {t_int4}, T_eq^4 = {t_eq4})")]
+    /// T⁴(τ) came out non-positive or non-finite (e.g. T_int = T_eq = 0, or a net inward
+    /// flux T_int⁴ < 0 larger than the irradiation can carry at this depth).
+    #[error("guillot10: no temperature at tau = {tau}, gamma = {gamma}: T^4 <= 0 (T_int^4 = {t_int4}, T_eq^4 = {t_eq4}; a net inward flux, T_int^4 < 0, needs the irradiation term to keep T^4 > 0)")]
     NoTemperature {
         /// Thermal optical depth.
         tau: f64,
@@ -185,7 +193,8 @@ impl Default for Guillot10Params {
 /// Planet state the boundary depends on (cgs).
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct AtmInput {
-    /// Intrinsic luminosity L [erg s⁻¹], ≥ 0 (T_int⁴ = L/(4πσR²)).
+    /// Net intrinsic luminosity L [erg s⁻¹], outward positive; finite, of either sign
+    /// (T_int⁴ = L/(4πσR²) < 0 is a net inward flux, see the module doc).
     pub l_erg_s: f64,
     /// Radius of the boundary (the model's outer face) R \[cm\], > 0.
     pub r_cm: f64,
@@ -212,18 +221,23 @@ pub struct AtmBoundary {
     pub gamma: f64,
     /// τ_b (the input, for reference).
     pub tau: f64,
-    /// T_int \[K\].
+    /// T_int \[K\], signed with the flux: (T_int⁴)^¼ for L ≥ 0, −|T_int⁴|^¼ for a net
+    /// inward flux (L < 0).
     pub t_int_k: f64,
     /// Surface gravity g = GM/R² [cm s⁻²].
     pub g_cgs: f64,
-    /// ∂ ln P_b / ∂ ln L.
+    /// L ∂ ln P_b / ∂L (= ∂ ln P_b / ∂ ln L for L > 0; 0 at L = 0).
     pub d_ln_p_d_ln_l: f64,
+    /// ∂ ln P_b / ∂L [(erg s⁻¹)⁻¹] (regular at L = 0 and for L < 0).
+    pub d_ln_p_d_l: f64,
     /// ∂ ln P_b / ∂ ln R.
     pub d_ln_p_d_ln_r: f64,
     /// ∂ ln P_b / ∂ ln M.
     pub d_ln_p_d_ln_m: f64,
-    /// ∂ ln T_b / ∂ ln L.
+    /// L ∂ ln T_b / ∂L (= ∂ ln T_b / ∂ ln L for L > 0; 0 at L = 0).
     pub d_ln_t_d_ln_l: f64,
+    /// ∂ ln T_b / ∂L [(erg s⁻¹)⁻¹] (regular at L = 0 and for L < 0).
+    pub d_ln_t_d_l: f64,
     /// ∂ ln T_b / ∂ ln R.
     pub d_ln_t_d_ln_r: f64,
     /// ∂ ln T_b / ∂ ln M.
@@ -382,7 +396,7 @@ impl Guillot10 {
 
     /// Checks the planet state; returns (g, T_int⁴, T_eq⁴).
     fn checked(input: &AtmInput) -> Result<(f64, f64, f64), AtmError> {
-        let l = check("l_erg_s", input.l_erg_s, Req::NonNegative)?;
+        let l = check("l_erg_s", input.l_erg_s, Req::Finite)?;
         let r = check("r_cm", input.r_cm, Req::Positive)?;
         let m = check("m_g", input.m_g, Req::Positive)?;
         let t_eq = check("t_eq_k", input.t_eq_k, Req::NonNegative)?;
@@ -407,9 +421,11 @@ impl Guillot10 {
     /// Residuals (CR16 §2.2; Guillot 2010 Eq. 49):
     /// F₁ = ln τ_b − (ln κ + ln P − ln g), F₂ = 4 ln T − ln T⁴_G(τ_b, γ = κ_v/κ).
     /// Jacobian in (ln P, ln T): ∂F₁ = −(κ_P + 1, κ_T), ∂F₂ = (s_γ κ_P, 4 + s_γ κ_T) with
-    /// κ_P, κ_T the ln κ partials and s_γ = ∂ ln T⁴_G/∂ ln γ. Parameters: ∂F₁/∂(ln L, ln R,
-    /// ln M) = (0, −2, 1) (through ln g); ∂F₂/∂(ln L, ln R, ln M) = (−s_int, 2 s_int, 0) with
-    /// s_int = ∂ ln T⁴_G/∂ ln T_int⁴ (T_int⁴ ∝ L R⁻²). Then ∂x/∂p = −J⁻¹ ∂F/∂p.
+    /// κ_P, κ_T the ln κ partials and s_γ = ∂ ln T⁴_G/∂ ln γ. Parameters: ∂F₁/∂(L, ln R,
+    /// ln M) = (0, −2, 1) (through ln g); ∂F₂/∂(L, ln R, ln M) = (−s_L, 2 s_int, 0) with
+    /// s_L = ∂ ln T⁴_G/∂T_int⁴ · ∂T_int⁴/∂L = ¾(⅔ + τ)/(4πσR² T⁴_G) and
+    /// s_int = ∂ ln T⁴_G/∂ ln T_int⁴ = T_int⁴ ∂ ln T⁴_G/∂T_int⁴ (signed; T_int⁴ ∝ L R⁻²).
+    /// Then ∂x/∂p = −J⁻¹ ∂F/∂p. L may be of either sign (see the module doc).
     pub fn boundary_from(
         &self,
         input: &AtmInput,
@@ -456,10 +472,11 @@ impl Guillot10 {
             if residual <= p.newton_tolerance {
                 // Implicit-function theorem: dx/dp = −J⁻¹ ∂F/∂p.
                 let s_int = gt.d_ln_t4_d_ln_t_int4;
+                let s_l = gt.d_ln_t4_d_t_int4 / (4.0 * PI * SIGMA_SB_CGS * input.r_cm.powi(2));
                 let solve = |b1: f64, b2: f64| {
                     (-(j22 * b1 - j12 * b2) / det, -(-j21 * b1 + j11 * b2) / det)
                 };
-                let (dp_dl, dt_dl) = solve(0.0, -s_int);
+                let (dp_dl, dt_dl) = solve(0.0, -s_l);
                 let (dp_dr, dt_dr) = solve(-2.0, 2.0 * s_int);
                 let (dp_dm, dt_dm) = solve(1.0, 0.0);
                 return Ok(AtmBoundary {
@@ -469,12 +486,14 @@ impl Guillot10 {
                     kappa_th_cm2_g: loc.ln_kappa.exp(),
                     gamma,
                     tau,
-                    t_int_k: t_int4.sqrt().sqrt(),
+                    t_int_k: t_int4.signum() * t_int4.abs().sqrt().sqrt(),
                     g_cgs: g,
-                    d_ln_p_d_ln_l: dp_dl,
+                    d_ln_p_d_ln_l: input.l_erg_s * dp_dl,
+                    d_ln_p_d_l: dp_dl,
                     d_ln_p_d_ln_r: dp_dr,
                     d_ln_p_d_ln_m: dp_dm,
-                    d_ln_t_d_ln_l: dt_dl,
+                    d_ln_t_d_ln_l: input.l_erg_s * dt_dl,
+                    d_ln_t_d_l: dt_dl,
                     d_ln_t_d_ln_r: dt_dr,
                     d_ln_t_d_ln_m: dt_dm,
                     iterations: it,
@@ -558,6 +577,34 @@ impl Guillot10 {
         bc: &AtmBoundary,
         eos: &dyn Eos,
         kap: &dyn Opacity,
+    ) -> Result<Photospheres, AtmError> {
+        self.photospheres_impl(input, bc, eos, kap, false)
+    }
+
+    /// As [`Self::photospheres`], except that a visible photosphere below the boundary
+    /// (P_v = g/κ_v > P_b) that the grey atmosphere continued inwards cannot reach — the
+    /// T(τ) relation has no solution there when κ_th rises steeply with T (H⁻ opacity at
+    /// T ≳ 5000 K: a hotter layer is more opaque, γ falls and Eq. 49 asks for a still
+    /// hotter one) — is returned as `visible` with `p_dyn_cm2` = g/κ_v and NaN radius,
+    /// temperature and τ, `visible_below_boundary` true: the caller takes that level from
+    /// its own interior model, which is what lies below the boundary.
+    pub fn photospheres_allow_interior(
+        &self,
+        input: &AtmInput,
+        bc: &AtmBoundary,
+        eos: &dyn Eos,
+        kap: &dyn Opacity,
+    ) -> Result<Photospheres, AtmError> {
+        self.photospheres_impl(input, bc, eos, kap, true)
+    }
+
+    fn photospheres_impl(
+        &self,
+        input: &AtmInput,
+        bc: &AtmBoundary,
+        eos: &dyn Eos,
+        kap: &dyn Opacity,
+        allow_interior: bool,
     ) -> Result<Photospheres, AtmError> {
         let (g, t_int4, t_eq4) = Self::checked(input)?;
         let comp = input.composition;
@@ -647,13 +694,29 @@ impl Guillot10 {
         let h = span / n as f64;
         let (mut s, mut y, mut ln_t) = (bc.ln_p, start, bc.ln_t);
         for _ in 0..n {
-            let (yn, ltn, _) =
-                step(s, y, ln_t, h).map_err(|_| AtmError::PhotosphereNotReached {
-                    target: "tau_visible = 1",
-                    tau: y[0],
-                    ln_p: s,
-                    reason: "atmosphere model failed on the way",
-                })?;
+            let (yn, ltn, _) = match step(s, y, ln_t, h) {
+                Ok(x) => x,
+                Err(_) if allow_interior && span > 0.0 => {
+                    return Ok(Photospheres {
+                        thermal,
+                        visible: Photosphere {
+                            r_cm: f64::NAN,
+                            p_dyn_cm2: s_v.exp(),
+                            t_k: f64::NAN,
+                            tau: f64::NAN,
+                        },
+                        visible_below_boundary: true,
+                    })
+                }
+                Err(_) => {
+                    return Err(AtmError::PhotosphereNotReached {
+                        target: "tau_visible = 1",
+                        tau: y[0],
+                        ln_p: s,
+                        reason: "atmosphere model failed on the way",
+                    })
+                }
+            };
             s += h;
             y = yn;
             ln_t = ltn;
