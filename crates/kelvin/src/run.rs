@@ -28,6 +28,10 @@ pub enum RunError {
 }
 
 /// History column names, in output order (MESA names where they overlap).
+///
+/// `l_int_erg_s` is the signed luminosity at the outer boundary: negative when the irradiated
+/// envelope takes net heat in through its surface (e.g. decompressing under fast mass loss);
+/// `t_int_k` then carries the same sign, −|L/(4πσR²)|^¼, and `log_L` is log₁₀ |L|/L☉.
 pub const HISTORY_COLUMNS: &[&str] = &[
     "model_number",
     "star_age",
