@@ -53,6 +53,15 @@ pub struct ReproduceArgs {
     /// Parallel runs (default: the number of cores).
     #[arg(long)]
     pub jobs: Option<usize>,
+    /// Random seed of `population` (default 2016); the same seed gives the same population.
+    #[arg(long)]
+    pub seed: Option<u64>,
+    /// Planets per orbit of `population` (default 1200, as CR16).
+    #[arg(long)]
+    pub count: Option<usize>,
+    /// `massradius` without its gas-giant panel (faster).
+    #[arg(long)]
+    pub no_giants: bool,
 }
 
 /// Runs `kelvin reproduce`.

@@ -1212,12 +1212,14 @@ pub fn reproduce_hysteresis(
                 md,
                 "| {a} | {age} | {} | {} | {} | {:+.2} % | {:+.2} % | {:+.2} % |",
                 sel.len(),
-                worst.map_or("–".into(), |w| format!("{:+.2} %", 100.0 * w.rel_diff())),
-                worst.map_or("–".into(), |w| format!(
-                    "{} M⊕, {} %",
-                    w.mass0_mearth,
-                    100.0 * w.f_env0
-                )),
+                worst.map_or_else(
+                    || "–".to_string(),
+                    |w| format!("{:+.2} %", 100.0 * w.rel_diff())
+                ),
+                worst.map_or_else(
+                    || "–".to_string(),
+                    |w| format!("{} M⊕, {} %", w.mass0_mearth, 100.0 * w.f_env0)
+                ),
                 100.0 * med,
                 100.0 * mx(true),
                 100.0 * mx(false),
