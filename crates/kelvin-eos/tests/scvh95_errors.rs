@@ -152,12 +152,16 @@ fn points_outside_the_domain_are_out_of_domain_errors_naming_point_and_table() {
     let (_, lt, r) = ood(&e, 12.0, 300.0);
     assert!((lt - 300f64.log10()).abs() < 1e-12);
     assert!(r.contains("H_TAB_I.A") || r.contains("HE_TAB_I.A"), "{r}");
-    // cold and dense below the tables' temperature: the ideal gas is not used above 1 bar
-    // and the table starts at 126 K
-    for lp in [5.5, 7.0] {
-        let (_, _, r) = ood(&e, lp, 100.0);
+    // cold and dense below the tables' temperature (126 K): the ideal-gas isotherms stop
+    // where H₂'s second virial term reaches ≈ 1 % (log P 7.5 at 100 K, 6.0 at 50 K)
+    for (lp, t) in [(8.0, 100.0), (6.5, 50.0), (9.0, 120.0)] {
+        let (_, _, r) = ood(&e, lp, t);
         assert!(r.contains("H_TAB_I.A") || r.contains("HE_TAB_I.A"), "{r}");
+        assert!(r.contains("ideal-gas extension reaches only"), "{r}");
     }
+    // the cold dense extension ends 8 isotherms below log T 3.62 (log T 2.98)
+    let (_, _, r) = ood(&e, 12.2, 800.0);
+    assert!(r.contains("cold dense extension"), "{r}");
     // hot and below the tables' pressure: ionisation
     let (_, _, r) = ood(&e, 2.0, 9000.0);
     assert!(r.contains("ionisation"), "{r}");

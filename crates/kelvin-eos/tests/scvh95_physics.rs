@@ -269,7 +269,7 @@ fn blend_band_is_continuous_at_its_edges() {
 }
 
 /// The cold dense extension (`extend_cold_dense`): below log T = 3.62 and above log P = 11.4
-/// SCvH95 tabulate nothing; kelvin extends each pressure row by four isotherms (to log T 3.30).
+/// SCvH95 tabulate nothing; kelvin extends each pressure row by eight isotherms (to log T 2.98).
 /// In this dense molecular fluid the density barely depends on T at fixed P
 /// (|∂ log ρ/∂ log T|_P ≲ 0.1 at the coolest tabulated nodes), so over 0.31 dex log ρ must stay
 /// within 0.05 dex of the tabulated node, the state must be thermodynamically sane, and one step
@@ -289,5 +289,5 @@ fn cold_dense_extension_is_sane_and_bounded() {
     assert!(d.abs() < 0.05, "log rho moved by {d} dex");
     assert!(ext.cp > ext.cv && ext.cv > 0.0);
     assert!(ext.grad_ad.val > 0.0 && ext.grad_ad.val < 1.0);
-    assert!(eos.eval_pt(&h, 12.0 * ln10, 3.20 * ln10).is_err());
+    assert!(eos.eval_pt(&h, 12.0 * ln10, 2.90 * ln10).is_err());
 }
