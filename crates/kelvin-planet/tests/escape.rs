@@ -264,7 +264,11 @@ fn rr_limited_rate_needs_its_sonic_point_above_r_euv() {
     let mut hi = input(0.05);
     hi.f_xuv_erg_cm2_s = 1e8;
     let r = model.rate(&hi).unwrap();
-    assert!(r.lambda_euv > 2.0 && r.lambda_euv < 6.0, "λ = {}", r.lambda_euv);
+    assert!(
+        r.lambda_euv > 2.0 && r.lambda_euv < 6.0,
+        "λ = {}",
+        r.lambda_euv
+    );
     assert_eq!(r.regime, EscapeRegime::RecombinationLimited);
     let cs = sound_speed_cm_s(1e4).unwrap();
     let mut puffy = input(0.1);
