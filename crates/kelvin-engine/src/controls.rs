@@ -1,6 +1,7 @@
 //! Numerical controls of the engine (the `[controls]` config section).
 
 use crate::error::InputError;
+use crate::mlt::{Convection, MLT_ALPHA_DEFAULT};
 use kelvin_api::docs::{Documented, FieldDoc};
 use serde::{Deserialize, Serialize};
 
@@ -88,6 +89,12 @@ pub struct Controls {
     pub initial_s_tolerance_kb: f64,
     /// Write a profile every this many models (0 = only when the observer asks).
     pub profile_interval: usize,
+    /// Convection where ∇_rad > ∇_ad (Schwarzschild): `adiabatic` (∇ = ∇_ad, the CR16
+    /// default) or `mlt` (mixing-length theory, Kippenhahn, Weigert & Weiss 2012 §7.2).
+    pub convection: Convection,
+    /// Mixing length in pressure scale heights, α = l_m/H_P (only with `convection = "mlt"`;
+    /// default 2, MESA's default `mixing_length_alpha`).
+    pub mlt_alpha: f64,
 }
 
 impl Default for Controls {
@@ -126,6 +133,8 @@ impl Default for Controls {
             initial_s_min_kb: 5.0,
             initial_s_tolerance_kb: 0.02,
             profile_interval: 0,
+            convection: Convection::Adiabatic,
+            mlt_alpha: MLT_ALPHA_DEFAULT,
         }
     }
 }
@@ -166,6 +175,8 @@ impl Documented for Controls {
         FieldDoc { key: "initial_s_min_kb", unit: "k_B/baryon", doc: "initial model: lower end of the hottest-bound entropy search" },
         FieldDoc { key: "initial_s_tolerance_kb", unit: "k_B/baryon", doc: "initial model: precision of the hottest-bound entropy search" },
         FieldDoc { key: "profile_interval", unit: "", doc: "write a profile every this many models (0 = only when asked)" },
+        FieldDoc { key: "convection", unit: "", doc: "convection where ∇_rad > ∇_ad: \"adiabatic\" (∇ = ∇_ad, CR16) or \"mlt\" (mixing length, KWW 2012 §7.2)" },
+        FieldDoc { key: "mlt_alpha", unit: "H_P", doc: "mixing length / pressure scale height for convection = \"mlt\" (2: MESA's default mixing_length_alpha)" },
     ];
 }
 
@@ -214,6 +225,7 @@ impl Controls {
             ),
             ("initial_max_core_radii", self.initial_max_core_radii),
             ("initial_s_tolerance_kb", self.initial_s_tolerance_kb),
+            ("mlt_alpha", self.mlt_alpha),
         ];
         for (field, value) in positive {
             if !(value.is_finite() && value > 0.0) {
@@ -341,5 +353,19 @@ mod tests {
             ..Controls::default()
         };
         assert!(c.validate().is_err());
+        let c = Controls {
+            mlt_alpha: 0.0,
+            ..Controls::default()
+        };
+        assert!(c.validate().is_err());
+    }
+
+    #[test]
+    fn convection_is_read_by_name() {
+        let c: Controls = toml::from_str("convection = \"mlt\"\nmlt_alpha = 1.8").unwrap();
+        assert_eq!(c.convection, Convection::Mlt);
+        assert_eq!(c.mlt_alpha, 1.8);
+        assert_eq!(Controls::default().convection, Convection::Adiabatic);
+        assert!(toml::from_str::<Controls>("convection = \"ledoux\"").is_err());
     }
 }

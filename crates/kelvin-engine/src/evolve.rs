@@ -1329,7 +1329,12 @@ fn attempt_step(
         boundary_guess: Some((sys.boundary.ln_p, sys.boundary.ln_t)),
     };
     debug_assert_eq!(sp.len(), n);
-    match solver::newton(&ctx, &mut trial, settings) {
+    match solver::newton_with(
+        &ctx,
+        &crate::mlt::Transport::from_controls(c),
+        &mut trial,
+        settings,
+    ) {
         Ok(mut res) => {
             solver::fill_photospheres(&ctx, &trial, &mut res.system)
                 .map_err(|e| StepFailure::physics("photospheres", &e))?;

@@ -25,6 +25,7 @@ pub mod controls;
 pub mod error;
 pub mod evolve;
 pub mod initial;
+pub mod mlt;
 pub mod model;
 pub mod physics;
 pub mod planet;

@@ -11,13 +11,16 @@
 //!    at k = 0: ln P_0 = ln(P_b + G M dm_0 / (8π r_0⁴)) (the half zone below the boundary);
 //! 3. transport at face k ≥ 1: ln T_{k−1} − ln T_k − ∇_k (ln P_{k−1} − ln P_k) = 0 with
 //!    ∇ = min(∇_rad, ∇_ad) (Schwarzschild), ∇_rad = 3κLP / (16π a c G m T⁴) (KWW eq. 5.28);
-//!    at k = 0: ln T_0 = ln T_b.
+//!    at k = 0: ln T_0 = ln T_b. With [`Convection::Mlt`] the convective ∇ comes from
+//!    mixing-length theory instead ([`crate::mlt`], KWW eq. 7.18), through [`assemble_with`]
+//!    and [`newton_with`].
 //!
 //! Inner boundary: r = R_core below zone n−1 and L = L_core = −c_v M_core (T_{n−1} − T⁰)/Δt +
 //! L_radio (CR16 eq. 4, implicit).
 
 use crate::blocktri::{self, Block, ZERO};
 use crate::error::PhysicsError;
+use crate::mlt::{self, Convection, Transport};
 use crate::model::Model;
 use crate::physics::{Boundary, BoundaryInput, Physics};
 use kelvin_api::constants::{A_RAD_CGS, C_LIGHT_CGS, G_CGS, K_BOLTZMANN_CGS, M_U_CGS};
@@ -56,6 +59,8 @@ pub struct ZoneState {
     pub dlnk_dlnt: f64,
     /// Specific internal energy u [erg g⁻¹].
     pub u: f64,
+    /// Specific heat at constant pressure c_P [erg g⁻¹ K⁻¹] (the EOS value; no partials).
+    pub cp: f64,
 }
 
 /// Evaluates EOS and opacity at one (ln P, ln T).
@@ -88,6 +93,7 @@ pub fn zone_state(
         dlnk_dlnp: kap.d_ln_kappa_d_ln_rho * st.ln_rho.d_ln_p,
         dlnk_dlnt: kap.d_ln_kappa_d_ln_t + kap.d_ln_kappa_d_ln_rho * st.ln_rho.d_ln_t,
         u: st.u.val,
+        cp: st.cp,
     };
     let vals = [
         ("ln_rho", z.ln_rho),
@@ -165,6 +171,9 @@ pub struct FaceTransport {
     pub convective: bool,
     /// ∂∇_rad/∂L at the face [(erg s⁻¹)⁻¹] (∇_rad = this × L; KWW eq. 5.28). 0 at face 0.
     pub grad_rad_per_l: f64,
+    /// The MLT efficiency parameter U of KWW eq. 7.12 at a convective face with
+    /// [`Convection::Mlt`]; 0 otherwise.
+    pub u_mlt: f64,
 }
 
 /// Residuals and Jacobian blocks of the whole system at one state.
@@ -322,8 +331,80 @@ fn interior_level(model: &Model, ln_p_b: f64, ln_t_b: f64, ln_p_target: f64) -> 
     None
 }
 
-/// Assembles residuals and (if `jac`) the Jacobian at the model's state.
+/// Assembles residuals and (if `jac`) the Jacobian at the model's state, with the default
+/// transport ([`Transport::default`]: adiabatic convection).
 pub fn assemble(ctx: &Context<'_>, model: &Model, jac: bool) -> Result<System, PhysicsError> {
+    assemble_with(ctx, &Transport::default(), model, jac)
+}
+
+/// Relative step in ln P and ln T of the central differences that give the partials of
+/// ln c_P and ln δ for the MLT parameter U (the EOS carries c_P and δ = −∂ln ρ/∂ln T
+/// without their own partials). The tables are bicubic Hermite (C¹), so c_P and δ are
+/// continuous and piecewise smooth; 1e-4 keeps the truncation error ~1e-8 of a cell
+/// (cells are ≥ 0.05 dex wide) while far above round-off.
+pub const MLT_FD_STEP: f64 = 1e-4;
+
+/// ln(c_P δ^{1/2}) at (ln P, ln T), or `None` where c_P or δ is not positive.
+fn ln_cp_sqrt_delta(ctx: &Context<'_>, ln_p: f64, ln_t: f64) -> Option<f64> {
+    let st = ctx.phys.eos.eval_pt(ctx.comp, ln_p, ln_t).ok()?;
+    let delta = -st.ln_rho.d_ln_t;
+    if st.cp > 0.0 && delta > 0.0 && st.cp.is_finite() && delta.is_finite() {
+        Some(st.cp.ln() + 0.5 * delta.ln())
+    } else {
+        None
+    }
+}
+
+/// Below this size of the U-term of a transport row's Jacobian, |∂∇/∂U · U · Δln P|, the
+/// partials of ln(c_P δ^{1/2}) (four extra EOS calls per zone) are not computed and taken
+/// as 0: the row's Jacobian entries (of order 1) then err by less than this times
+/// |∂ ln(c_P δ^{1/2})/∂ ln(P, T)| (order 1), which slows Newton's quadratic convergence by
+/// a contraction of that size per iteration and never changes the solution. With U ≪ 1,
+/// ∂∇/∂U · U ≈ (2/3)(∇ − ∇_ad): that is the efficiently convecting interior, which in
+/// sub-Neptune envelopes is nearly all of it (∇ − ∇_ad ~ 1e-8–1e-7 below the RCB).
+pub const MLT_FD_MIN_SENSITIVITY: f64 = 1e-6;
+
+/// ln(c_P δ^{1/2}) of a zone (`None` where c_P or δ is not positive).
+fn mlt_zone_q(z: &ZoneState) -> Option<f64> {
+    let delta = -z.dlnrho_dlnt;
+    if z.cp > 0.0 && delta > 0.0 && z.cp.is_finite() && delta.is_finite() {
+        Some(z.cp.ln() + 0.5 * delta.ln())
+    } else {
+        None
+    }
+}
+
+/// Partials of ln(c_P δ^{1/2}) = `q` in (ln P, ln T) at a zone by central differences of
+/// [`MLT_FD_STEP`] (one-sided where a neighbour point is off the table; 0 if both are).
+fn mlt_zone_dq(ctx: &Context<'_>, q: f64, ln_p: f64, ln_t: f64) -> (f64, f64) {
+    let h = MLT_FD_STEP;
+    let diff = |plus: Option<f64>, minus: Option<f64>| -> f64 {
+        match (plus, minus) {
+            (Some(a), Some(b)) => (a - b) / (2.0 * h),
+            (Some(a), None) => (a - q) / h,
+            (None, Some(b)) => (q - b) / h,
+            (None, None) => 0.0,
+        }
+    };
+    let dq_dlnp = diff(
+        ln_cp_sqrt_delta(ctx, ln_p + h, ln_t),
+        ln_cp_sqrt_delta(ctx, ln_p - h, ln_t),
+    );
+    let dq_dlnt = diff(
+        ln_cp_sqrt_delta(ctx, ln_p, ln_t + h),
+        ln_cp_sqrt_delta(ctx, ln_p, ln_t - h),
+    );
+    (dq_dlnp, dq_dlnt)
+}
+
+/// Assembles residuals and (if `jac`) the Jacobian at the model's state with the given
+/// transport prescription.
+pub fn assemble_with(
+    ctx: &Context<'_>,
+    transport: &Transport,
+    model: &Model,
+    jac: bool,
+) -> Result<System, PhysicsError> {
     let n = model.n();
     let m_face = model.m_face();
     let m_total = m_face[0];
@@ -338,6 +419,17 @@ pub fn assemble(ctx: &Context<'_>, model: &Model, jac: bool) -> Result<System, P
             k + 1,
         )?);
     }
+    // MLT: ln(c_P δ^{1/2}) per zone (None: U is taken as 0 at its faces, i.e. efficient
+    // convection, where the EOS gives no positive c_P or δ); its partials are computed
+    // where a face needs them (see `MLT_FD_MIN_SENSITIVITY`) and cached.
+    let mlt_on = transport.convection == Convection::Mlt;
+    let mlt_q: Vec<Option<f64>> = if mlt_on {
+        zones.iter().map(mlt_zone_q).collect()
+    } else {
+        Vec::new()
+    };
+    let mut mlt_dq: Vec<Option<(f64, f64)>> = vec![None; mlt_q.len()];
+    let ln_u_const = mlt::ln_u_constant(transport.mlt_alpha);
     let r0 = model.ln_r[0].exp();
     let bnd = eval_boundary(ctx, model.l[0], r0, m_total)?;
 
@@ -469,6 +561,7 @@ pub fn assemble(ctx: &Context<'_>, model: &Model, jac: bool) -> Result<System, P
                 grad: f64::NAN,
                 convective: false,
                 grad_rad_per_l: 0.0,
+                u_mlt: 0.0,
             };
         } else {
             let zu = &zones[k - 1];
@@ -510,8 +603,68 @@ pub fn assemble(ctx: &Context<'_>, model: &Model, jac: bool) -> Result<System, P
                 grad_rad * 0.5 * (z.dlnk_dlnt - 4.0),
                 c_rad * ls,
             ];
-            let (grad, dg) = schwarzschild_gradient(grad_rad, gad, &p_rad, &p_ad);
-            let [g_pu, g_tu, g_p, g_t, g_l] = dg;
+            let mut u_mlt = 0.0;
+            let (grad, dg) = if mlt_on {
+                // ∇ also depends on ln r_k, through g in U (the sixth partial).
+                let p_rad6 = [p_rad[0], p_rad[1], p_rad[2], p_rad[3], p_rad[4], 0.0];
+                if !convective {
+                    (grad_rad, p_rad6)
+                } else {
+                    // U of KWW eq. 7.12 at the face: ln U = ln(3√8 ac/α²) + 3 ln T + ln g
+                    // − ln κ − ½ ln ρ − (3/2) ln P − ln(c_P δ^{1/2}), g = G m_k / r_k²,
+                    // every face quantity the mean of its zones' logarithms.
+                    let (ln_u, mut dln_u) = match (mlt_q[k - 1], mlt_q[k]) {
+                        (Some(qu), Some(q)) => {
+                            let ln_rho_f = 0.5 * (zu.ln_rho + z.ln_rho);
+                            let ln_g = (G_CGS * m_face[k]).ln() - 2.0 * model.ln_r[k];
+                            let ln_u = ln_u_const + 3.0 * ln_t_f + ln_g
+                                - ln_k_f
+                                - 0.5 * ln_rho_f
+                                - 1.5 * ln_p_f
+                                - 0.5 * (qu + q);
+                            // Without the ln(c_P δ^{1/2}) partials (added below).
+                            let d = [
+                                0.5 * (-zu.dlnk_dlnp - 0.5 * zu.dlnrho_dlnp - 1.5),
+                                0.5 * (3.0 - zu.dlnk_dlnt - 0.5 * zu.dlnrho_dlnt),
+                                0.5 * (-z.dlnk_dlnp - 0.5 * z.dlnrho_dlnp - 1.5),
+                                0.5 * (3.0 - z.dlnk_dlnt - 0.5 * z.dlnrho_dlnt),
+                                0.0,
+                                -2.0,
+                            ];
+                            (ln_u, d)
+                        }
+                        _ => (f64::NEG_INFINITY, [0.0; 6]),
+                    };
+                    let u = ln_u.exp();
+                    u_mlt = u;
+                    let sol = mlt::mlt_gradient(gad, grad_rad - gad, u);
+                    if jac && (sol.dgrad_du * u * dlnp).abs() > MLT_FD_MIN_SENSITIVITY {
+                        for zone in [k - 1, k] {
+                            if let (Some(q), None) = (mlt_q[zone], mlt_dq[zone]) {
+                                mlt_dq[zone] =
+                                    Some(mlt_zone_dq(ctx, q, model.ln_p[zone], model.ln_t[zone]));
+                            }
+                        }
+                        for (j, zone) in [(0, k - 1), (2, k)] {
+                            if let Some((dq_p, dq_t)) = mlt_dq[zone] {
+                                dln_u[j] -= 0.5 * dq_p;
+                                dln_u[j + 1] -= 0.5 * dq_t;
+                            }
+                        }
+                    }
+                    let mut d = [0.0; 6];
+                    for i in 0..6 {
+                        let pa = if i < 5 { p_ad[i] } else { 0.0 };
+                        // d∇ = d∇_ad + (∂∇/∂W)(d∇_rad − d∇_ad) + (∂∇/∂U) U d ln U.
+                        d[i] = pa + sol.dgrad_dw * (p_rad6[i] - pa) + sol.dgrad_du * u * dln_u[i];
+                    }
+                    (sol.grad, d)
+                }
+            } else {
+                let (g, d5) = schwarzschild_gradient(grad_rad, gad, &p_rad, &p_ad);
+                (g, [d5[0], d5[1], d5[2], d5[3], d5[4], 0.0])
+            };
+            let [g_pu, g_tu, g_p, g_t, g_l, g_r] = dg;
             f[k][3] = model.ln_t[k - 1] - model.ln_t[k] - grad * dlnp;
             if jac {
                 a[k][3][3] = 1.0 - g_tu * dlnp;
@@ -519,6 +672,7 @@ pub fn assemble(ctx: &Context<'_>, model: &Model, jac: bool) -> Result<System, P
                 b[k][3][3] = -1.0 - g_t * dlnp;
                 b[k][3][2] = grad - g_p * dlnp;
                 b[k][3][1] = -g_l * dlnp;
+                b[k][3][0] = -g_r * dlnp;
             }
             faces[k] = FaceTransport {
                 grad_rad,
@@ -526,6 +680,7 @@ pub fn assemble(ctx: &Context<'_>, model: &Model, jac: bool) -> Result<System, P
                 grad,
                 convective,
                 grad_rad_per_l: c_rad,
+                u_mlt,
             };
         }
     }
@@ -674,10 +829,21 @@ pub struct NewtonSettings {
     pub max_dln: f64,
 }
 
-/// Solves the system for `model` in place by damped Newton iteration. On failure the model
-/// holds the last iterate (callers keep their own copy to retry from).
+/// Solves the system for `model` in place by damped Newton iteration, with the default
+/// transport ([`Transport::default`]). On failure the model holds the last iterate (callers
+/// keep their own copy to retry from).
 pub fn newton(
     ctx: &Context<'_>,
+    model: &mut Model,
+    set: &NewtonSettings,
+) -> Result<NewtonResult, NewtonFailure> {
+    newton_with(ctx, &Transport::default(), model, set)
+}
+
+/// [`newton`] with the given transport prescription (e.g. [`Transport::from_controls`]).
+pub fn newton_with(
+    ctx: &Context<'_>,
+    transport: &Transport,
     model: &mut Model,
     set: &NewtonSettings,
 ) -> Result<NewtonResult, NewtonFailure> {
@@ -688,7 +854,7 @@ pub fn newton(
     let mut prev_res = f64::INFINITY;
     let mut trust: f64 = 1.0;
     for iter in 0..=set.max_iterations {
-        let sys = assemble(ctx, model, true).map_err(NewtonFailure::Physics)?;
+        let sys = assemble_with(ctx, transport, model, true).map_err(NewtonFailure::Physics)?;
         let res = scaled_residual(&sys);
         if !res.is_finite() {
             return Err(NewtonFailure::NonFinite);
