@@ -190,9 +190,8 @@ struct Collector<'a> {
     rows: Vec<HistoryRow>,
     profiles: Vec<Profile>,
     progress: Option<&'a dyn Fn(&HistoryRow)>,
-    /// Ages [yr] at which a profile is still due, ascending.
+    /// Ages [yr] at which a profile is taken (the first model at or past each), ascending.
     marks: Vec<f64>,
-    want: bool,
 }
 
 impl<'a> Collector<'a> {
@@ -207,7 +206,6 @@ impl<'a> Collector<'a> {
             profiles: Vec::new(),
             progress,
             marks,
-            want: false,
         }
     }
 }
@@ -217,15 +215,18 @@ impl Observer for Collector<'_> {
         if let Some(p) = self.progress {
             p(row);
         }
-        self.want = row.model_number == 0;
-        while self.marks.first().is_some_and(|&m| row.star_age >= m) {
-            self.marks.remove(0);
-            self.want = true;
-        }
         self.rows.push(row.clone());
     }
-    fn wants_profile(&self, _row: &HistoryRow) -> bool {
-        self.want
+    /// A profile at model 0 and at the first model at or past each mark (decades of age and
+    /// the final age). Decided from the row alone (its age and the step that led to it): the
+    /// engine may ask before this observer has seen the step (buffered restarts).
+    fn wants_profile(&self, row: &HistoryRow) -> bool {
+        let before = row.star_age - row.dt;
+        row.model_number == 0
+            || self
+                .marks
+                .iter()
+                .any(|&m| row.star_age >= m && before < m)
     }
     fn on_profile(&mut self, _row: &HistoryRow, profile: &Profile) {
         self.profiles.push(profile.clone());

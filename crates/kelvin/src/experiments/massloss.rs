@@ -125,10 +125,13 @@ impl Observer for Recorder {
     fn on_step(&mut self, row: &HistoryRow) {
         self.points.push(TrackPoint::from_row(row));
     }
+    /// Decided from the row alone (the engine may ask before on_profile has advanced `next`,
+    /// when it buffers events for a restart): the step that led to it crossed an age.
     fn wants_profile(&self, row: &HistoryRow) -> bool {
-        self.profile_ages_yr
-            .get(self.next)
-            .is_some_and(|&a| row.star_age >= a * (1.0 - 1e-9))
+        let before = row.star_age - row.dt;
+        self.profile_ages_yr[self.next.min(self.profile_ages_yr.len())..]
+            .iter()
+            .any(|&a| row.star_age >= a * (1.0 - 1e-9) && before < a * (1.0 - 1e-9))
     }
     fn on_profile(&mut self, row: &HistoryRow, profile: &Profile) {
         while let Some(&a) = self.profile_ages_yr.get(self.next) {
