@@ -222,11 +222,7 @@ impl Observer for Collector<'_> {
     /// engine may ask before this observer has seen the step (buffered restarts).
     fn wants_profile(&self, row: &HistoryRow) -> bool {
         let before = row.star_age - row.dt;
-        row.model_number == 0
-            || self
-                .marks
-                .iter()
-                .any(|&m| row.star_age >= m && before < m)
+        row.model_number == 0 || self.marks.iter().any(|&m| row.star_age >= m && before < m)
     }
     fn on_profile(&mut self, _row: &HistoryRow, profile: &Profile) {
         self.profiles.push(profile.clone());
