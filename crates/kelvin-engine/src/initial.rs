@@ -10,7 +10,9 @@
 //!    entropy fixed) by the Newton machinery of [`crate::solver`]; L comes out as an
 //!    eigenvalue.
 //! 3. For M_p < 17 M⊕ the default entropy is the hottest one for which step 1–2 gives a bound
-//!    model (radius below a fraction of the Hill radius): a bisection in s.
+//!    model (radius below a fraction of the Hill radius): a bisection in s ([`hottest_bound`]).
+//!    Where shooting finds no model at the hotter entropies, the continuation in flux
+//!    ([`continue_in_flux`]) is tried above the entropy found, and the hotter start kept.
 
 use crate::controls::Controls;
 use crate::error::{EngineError, PhysicsError};
@@ -112,13 +114,26 @@ struct Point {
 struct Shot {
     /// true if the envelope mass was used up at r ≥ R_core.
     reached_core: bool,
+    /// A continuous measure of how the shot ended, positive iff it reached the core:
+    /// (r_base − R_core)/R_core where the envelope mass ran out at r_base, −(m − M_core)/M_env
+    /// for the mass m left at R_core; NaN for other ends. A root finder's guide.
+    miss: f64,
     profile: Vec<Point>,
     /// L from ∇_rad = ∇_ad at the radiative–convective boundary of the guess.
     l_rcb: f64,
     ln_p_b: f64,
 }
 
+/// Step of the shooting integration in ln P where r and m change slowly.
 const H_LNP: f64 = 0.1;
+/// Largest relative change of r or m over one shooting step (see [`shoot`]).
+const MAX_REL_CHANGE: f64 = 0.2;
+/// Smallest shooting step in ln P (with MAX_POINTS steps, a shot that needs less ends
+/// unresolved: "not at the core").
+const H_LNP_MIN: f64 = 1e-7;
+/// The rest of a shot is integrated at constant density when it ends within this interval
+/// in ln P (see [`shoot`]): ρ then changes by < 0.1 % (d ln ρ / d ln P = 1/Γ₁ < 1).
+const DLNP_CONSTANT_DENSITY: f64 = 1e-3;
 const MAX_POINTS: usize = 20_000;
 const LN_P_MAX: f64 = 46.0; // P = 1e20 dyn cm⁻²: far beyond any envelope base.
 
@@ -217,21 +232,68 @@ fn shoot(set: &Setup<'_>, r_surf: f64, l: f64, s_c: f64, keep: bool) -> Result<S
         };
     check_rcb(ln_p, ln_t, m, &mut found_rcb, &mut l_rcb, guess.1);
     let m_c = set.m_core_g;
+    let r_c = set.r_core_cm;
     for _ in 0..MAX_POINTS {
-        // RK4 in ln P.
-        let h = H_LNP;
         let (k1m, k1r) = deriv(ln_p, m, r, ln_rho);
-        let mut g2 = guess;
-        let (_, rho2) = state_at(ln_p + 0.5 * h, &mut g2)?;
-        let (k2m, k2r) = deriv(ln_p + 0.5 * h, m + 0.5 * h * k1m, r + 0.5 * h * k1r, rho2);
-        let (k3m, k3r) = deriv(ln_p + 0.5 * h, m + 0.5 * h * k2m, r + 0.5 * h * k2r, rho2);
-        let mut g4 = g2;
-        let (t4, rho4) = state_at(ln_p + h, &mut g4)?;
-        let m3 = m + h * k3m;
-        let r3 = r + h * k3r;
+        // Close to the end of the envelope (its mass used up, or r at the core) within a
+        // ln P interval below DLNP_CONSTANT_DENSITY, P, T and ρ hardly change over the
+        // rest: land with ρ constant, m(r) = m + (4π/3) ρ (r'³ − r³). This is the centre of
+        // a coreless body around a small stand-in core, where P is nearly uniform while
+        // r and m fall steeply (d ln r / d ln P = −H_P / r diverges), and an integration
+        // in ln P would need vanishing steps.
+        let dlnp_rest = ((m - m_c) / -k1m).min((r - r_c) / -k1r);
+        if dlnp_rest.is_finite() && (0.0..DLNP_CONSTANT_DENSITY).contains(&dlnp_rest) {
+            let r3_base = r.powi(3) - 3.0 * (m - m_c) / (4.0 * PI * ln_rho.exp());
+            let r_base = r3_base.max(0.0).cbrt();
+            if keep {
+                profile.push(Point {
+                    m_ext: set.m_env_g,
+                    r: r_base.max(r_c),
+                    ln_p,
+                    ln_t,
+                });
+            }
+            if !l_rcb.is_finite() {
+                check_rcb(ln_p, ln_t, m, &mut found_rcb, &mut l_rcb, ln_t_b + 1.0);
+            }
+            return Ok(Shot {
+                reached_core: r_base >= r_c,
+                miss: (r_base - r_c) / r_c,
+                profile,
+                l_rcb,
+                ln_p_b: bnd.ln_p,
+            });
+        }
+        // RK4 in ln P. The step is H_LNP unless r or m would change by more than the
+        // fraction MAX_REL_CHANGE over it (near a small core, see above); a step whose
+        // intermediate state overshoots (m ≤ m_core or r ≤ 0) is halved, down to
+        // H_LNP_MIN.
+        let rel = (k1r / r).abs().max((k1m / m).abs());
+        let mut h = if rel * H_LNP > MAX_REL_CHANGE {
+            (MAX_REL_CHANGE / rel).max(H_LNP_MIN)
+        } else {
+            H_LNP
+        };
+        let (k2m, k2r, k3m, k3r, g4, t4, rho4, m3, r3) = loop {
+            let mut g2 = guess;
+            let (_, rho2) = state_at(ln_p + 0.5 * h, &mut g2)?;
+            let (k2m, k2r) = deriv(ln_p + 0.5 * h, m + 0.5 * h * k1m, r + 0.5 * h * k1r, rho2);
+            let (k3m, k3r) = deriv(ln_p + 0.5 * h, m + 0.5 * h * k2m, r + 0.5 * h * k2r, rho2);
+            let mut g4 = g2;
+            let (t4, rho4) = state_at(ln_p + h, &mut g4)?;
+            let m3 = m + h * k3m;
+            let r3 = r + h * k3r;
+            let overshoot = m3 <= 0.0 || r3 <= 0.0 || !(k2m.is_finite() && k3m.is_finite());
+            if overshoot && h > 2.0 * H_LNP_MIN {
+                h *= 0.5;
+                continue;
+            }
+            break (k2m, k2r, k3m, k3r, g4, t4, rho4, m3, r3);
+        };
         if m3 <= 0.0 || r3 <= 0.0 {
             return Ok(Shot {
                 reached_core: false,
+                miss: f64::NAN,
                 profile,
                 l_rcb,
                 ln_p_b: bnd.ln_p,
@@ -256,14 +318,23 @@ fn shoot(set: &Setup<'_>, r_surf: f64, l: f64, s_c: f64, keep: bool) -> Result<S
             }
             return Ok(Shot {
                 reached_core: r_base >= set.r_core_cm,
+                miss: (r_base - r_c) / r_c,
                 profile,
                 l_rcb,
                 ln_p_b: bnd.ln_p,
             });
         }
         if r_new < set.r_core_cm || !(r_new.is_finite() && m_new.is_finite()) {
+            // The mass left where r crosses R_core (linear within the step).
+            let th = (r - r_c) / (r - r_new);
+            let m_at_core = m + th * (m_new - m);
             return Ok(Shot {
                 reached_core: false,
+                miss: if m_at_core.is_finite() {
+                    -(m_at_core - m_c).max(0.0) / set.m_env_g
+                } else {
+                    f64::NAN
+                },
                 profile,
                 l_rcb,
                 ln_p_b: bnd.ln_p,
@@ -291,11 +362,33 @@ fn shoot(set: &Setup<'_>, r_surf: f64, l: f64, s_c: f64, keep: bool) -> Result<S
     }
     Ok(Shot {
         reached_core: false,
+        miss: f64::NAN,
         profile,
         l_rcb,
         ln_p_b: bnd.ln_p,
     })
 }
+
+/// Where [`find_radius`] starts.
+#[derive(Clone, Copy)]
+enum Start {
+    /// Scan outwards from the core on the grid R_core · 1.0005 · 1.25^k.
+    Core,
+    /// As [`Start::Core`], but skip the grid points below `hint` [cm], the smallest radius
+    /// on the compact branch of a colder envelope at the same L: a hotter envelope is
+    /// puffier, so those points do not reach the core either. The grid point below the hint
+    /// is shot to confirm; if it reaches the core, the scan starts at the core.
+    CoreAbove(f64),
+    /// Near the root `r` [cm] found at a slightly different L: bracket it within
+    /// ± NEAR_BRACKETS_LN in ln R; if that fails, scan from 0.9 r.
+    Near(f64),
+}
+
+/// Half-widths in ln R of the brackets of [`Start::Near`], tried in turn (the root moves by
+/// ~1e-5 in ln R between the L iterations of [`static_model_at_entropy`]).
+const NEAR_BRACKETS_LN: [f64; 2] = [2e-5, 1e-3];
+/// Width in ln R to which the root of [`find_radius`] is bisected.
+const FIND_RADIUS_TOL_LN: f64 = 1e-5;
 
 /// Finds the smallest surface radius whose inward integration ends at the core
 /// (the compact branch). `None` if no radius up to `r_max` works.
@@ -304,28 +397,15 @@ fn find_radius(
     l: f64,
     s_c: f64,
     r_max: f64,
-    r_start: Option<f64>,
+    start: Start,
 ) -> Result<Option<f64>, PhysicsError> {
-    let ln_lo0 = r_start
-        .map_or(set.r_core_cm * 1.0005, |r| {
-            (r * 0.9).max(set.r_core_cm * 1.0005)
-        })
-        .ln();
-    let ln_max = r_max.ln();
-    let step = 1.25_f64.ln();
-    let mut ln_lo = ln_lo0;
-    let mut ln_hi = f64::NAN;
-    let mut x = ln_lo0;
-    while x <= ln_max {
-        let shot = shoot(set, x.exp(), l, s_c, false);
-        match shot {
-            Ok(s) if s.reached_core => {
-                ln_hi = x;
-                break;
-            }
-            Ok(_) => ln_lo = x,
-            // A physics failure at a trial radius (e.g. out of the tables) counts as "no".
+    // Whether a shot from ln R reaches the core, and its miss measure.
+    let probe = |ln_r: f64| -> (bool, f64) {
+        match shoot(set, ln_r.exp(), l, s_c, false) {
+            Ok(s) => (s.reached_core, s.miss),
             Err(e) => {
+                // A physics failure at a trial radius (e.g. out of the tables) counts as
+                // "no".
                 if let Some(log) = set.domain_log {
                     let mut first = log.borrow_mut();
                     if first.is_none() {
@@ -333,37 +413,136 @@ fn find_radius(
                             "trial envelope at s = {:.3} k_B/baryon, R = {:.4e} cm, \
                              F_bol = {:.4e} erg/cm2/s: {e}",
                             s_c / S_UNIT,
-                            x.exp(),
+                            ln_r.exp(),
                             set.f_bol
                         ));
                     }
                 }
-                ln_lo = x
+                (false, f64::NAN)
             }
         }
-        x += step;
-    }
-    if !ln_hi.is_finite() {
+    };
+    let reaches = |ln_r: f64| -> bool { probe(ln_r).0 };
+    let ln_max = r_max.ln();
+    // Shrinks a bracket [ln_lo (not reaching), ln_hi (reaching)] to FIND_RADIUS_TOL_LN and
+    // returns its upper end. Illinois (modified regula falsi) steps on the miss measure,
+    // kept at least 0.4 of the tolerance inside the bracket so that it closes from both
+    // sides; a bisection step where a miss is not finite or the bracket shrank by less than
+    // half in two steps.
+    let bisect = |mut ln_lo: f64, mut ln_hi: f64| -> f64 {
+        let (mut f_lo, mut f_hi) = (f64::NAN, f64::NAN);
+        let mut side = 0i32;
+        let mut width_before = ln_hi - ln_lo;
+        for it in 0..80 {
+            let width = ln_hi - ln_lo;
+            if width < FIND_RADIUS_TOL_LN {
+                break;
+            }
+            let guided = f_lo.is_finite() && f_hi.is_finite() && f_lo <= 0.0 && f_hi > f_lo;
+            let slow = it % 2 == 0 && it > 0 && width > 0.5 * width_before;
+            if it % 2 == 0 {
+                width_before = width;
+            }
+            let mid = if guided && !slow {
+                let x = ln_lo - f_lo * (ln_hi - ln_lo) / (f_hi - f_lo);
+                let d = 0.4 * FIND_RADIUS_TOL_LN;
+                x.clamp(ln_lo + d, ln_hi - d)
+            } else {
+                0.5 * (ln_lo + ln_hi)
+            };
+            let (ok, f) = probe(mid);
+            if ok {
+                ln_hi = mid;
+                f_hi = if f > 0.0 { f } else { f64::NAN };
+                if side == 1 {
+                    f_lo *= 0.5;
+                }
+                side = 1;
+            } else {
+                ln_lo = mid;
+                f_lo = if f <= 0.0 { f } else { f64::NAN };
+                if side == -1 {
+                    f_hi *= 0.5;
+                }
+                side = -1;
+            }
+        }
+        ln_hi
+    };
+    let ln_core = (set.r_core_cm * 1.0005).ln();
+    let step = 1.25_f64.ln();
+    let (ln_lo0, r_start) = match start {
+        Start::Core => (ln_core, None),
+        Start::CoreAbove(hint) => {
+            // The grid point below the hint, by the same additions as the scan.
+            let mut x = ln_core;
+            while x + step < hint.ln() && x + step <= ln_max {
+                x += step;
+            }
+            let x_next = (x + step).min(ln_max);
+            if x > ln_core && x_next > x && !reaches(x) {
+                // Continue the scan of [`Start::Core`] from the next grid point.
+                return Ok(scan(&reaches, &bisect, x, x_next, ln_max, step).map(f64::exp));
+            }
+            (ln_core, None)
+        }
+        Start::Near(r) => {
+            // Brackets of growing width around r.
+            for half in NEAR_BRACKETS_LN {
+                let (a, b) = (r.ln() - half, r.ln() + half);
+                if a <= ln_core || b > ln_max {
+                    break;
+                }
+                if reaches(a) {
+                    // Also the wider brackets' ends are above a: the root lies below.
+                    break;
+                }
+                if reaches(b) {
+                    return Ok(Some(bisect(a, b).exp()));
+                }
+            }
+            ((r * 0.9).max(set.r_core_cm * 1.0005).ln(), Some(r))
+        }
+    };
+    let Some(ln_hi) = scan(&reaches, &bisect, ln_lo0, ln_lo0, ln_max, step) else {
         return Ok(None);
-    }
-    if ln_hi == ln_lo0 {
-        if r_start.is_some() {
-            // The start was already above the root: search again from the core.
-            return find_radius(set, l, s_c, r_max, None);
-        }
-        return Ok(Some(ln_hi.exp()));
-    }
-    for _ in 0..60 {
-        if ln_hi - ln_lo < 1e-5 {
-            break;
-        }
-        let mid = 0.5 * (ln_lo + ln_hi);
-        match shoot(set, mid.exp(), l, s_c, false) {
-            Ok(s) if s.reached_core => ln_hi = mid,
-            _ => ln_lo = mid,
-        }
+    };
+    if ln_hi == ln_lo0 && r_start.is_some() {
+        // The start was already above the root: search again from the core.
+        return find_radius(set, l, s_c, r_max, Start::Core);
     }
     Ok(Some(ln_hi.exp()))
+}
+
+/// The scan of [`find_radius`]: from `x0` outwards in steps of `step` in ln R (the last
+/// trial at `ln_max` itself, so that a root between the last step and r_max is not missed)
+/// to the first radius reaching the core, then bisection of the step below it (`ln_lo` is
+/// the largest radius known not to reach the core). Returns ln R of the root, or `x0` if
+/// `x0` itself reaches the core.
+fn scan(
+    reaches: &dyn Fn(f64) -> bool,
+    bisect: &dyn Fn(f64, f64) -> f64,
+    mut ln_lo: f64,
+    x0: f64,
+    ln_max: f64,
+    step: f64,
+) -> Option<f64> {
+    let mut x = x0;
+    while x <= ln_max {
+        if reaches(x) {
+            if x == ln_lo {
+                return Some(x);
+            }
+            return Some(bisect(ln_lo, x));
+        }
+        ln_lo = x;
+        x = if x < ln_max && x + step > ln_max {
+            ln_max
+        } else {
+            x + step
+        };
+    }
+    None
 }
 
 /// A static model and what it took.
@@ -467,8 +646,29 @@ pub enum StaticFailure {
 
 /// The static model with base-zone entropy `s_kb` [k_B/baryon].
 pub fn static_model_at_entropy(set: &Setup<'_>, s_kb: f64) -> Result<StaticModel, StaticFailure> {
+    static_model_search(set, s_kb, None).0
+}
+
+/// [`static_model_at_entropy`] with the scan of the first shooting search started at
+/// `hint` (see [`Start::CoreAbove`]). Also returns the radius found by that first search
+/// (at the fixed first luminosity guess), a hint for hotter envelopes.
+fn static_model_search(
+    set: &Setup<'_>,
+    s_kb: f64,
+    hint: Option<f64>,
+) -> (Result<StaticModel, StaticFailure>, Option<f64>) {
+    let mut r0 = None;
+    let res = static_model_inner(set, s_kb, hint, &mut r0);
+    (res, r0)
+}
+
+fn static_model_inner(
+    set: &Setup<'_>,
+    s_kb: f64,
+    hint: Option<f64>,
+    r0: &mut Option<f64>,
+) -> Result<StaticModel, StaticFailure> {
     let s_c = s_kb * S_UNIT;
-    let m_p = set.m_core_g + set.m_env_g;
     // Search radii up to the Hill limit; the tighter cap r_max_cm is applied by the
     // hottest-bound search to the converged model.
     let r_max = set.controls.initial_max_hill_fraction * set.r_hill_cm;
@@ -478,11 +678,18 @@ pub fn static_model_at_entropy(set: &Setup<'_>, s_kb: f64) -> Result<StaticModel
     let mut r = f64::NAN;
     let mut shot = None;
     for it in 0..6 {
-        let start = if it == 0 { None } else { Some(r) };
+        let start = match (it, hint) {
+            (0, None) => Start::Core,
+            (0, Some(h)) => Start::CoreAbove(h),
+            _ => Start::Near(r),
+        };
         let rr = find_radius(set, l, s_c, r_max, start).map_err(StaticFailure::Physics)?;
         let Some(rr) = rr else {
             return Err(StaticFailure::Unbound { s_kb });
         };
+        if it == 0 {
+            *r0 = Some(rr);
+        }
         r = rr;
         let s = shoot(set, r, l, s_c, true).map_err(StaticFailure::Physics)?;
         let l_new = if s.l_rcb.is_finite() && s.l_rcb > 0.0 {
@@ -500,7 +707,6 @@ pub fn static_model_at_entropy(set: &Setup<'_>, s_kb: f64) -> Result<StaticModel
     let Some(shot) = shot else {
         return Err(StaticFailure::Unbound { s_kb });
     };
-    let _ = m_p;
     let model = model_from_profile(set, &shot, r, l).ok_or(StaticFailure::NotConverged {
         s_kb,
         reason: "shooting profile too short".into(),
@@ -513,39 +719,122 @@ pub fn photo_radius(sm: &StaticModel) -> f64 {
     sm.system.boundary.r_photo_cm
 }
 
-/// The hottest bound envelope: the largest s in [s_lo, s_hi] with a bound static model,
-/// by bisection to `tol` k_B/baryon. Returns the model at that entropy.
-pub fn hottest_bound(
+/// Core mass fraction of the planet below which the cap of a bound initial model at
+/// [`Controls::initial_max_core_radii`] core radii is not applied (see [`with_tiny_core_cap`]).
+pub const TINY_CORE_MASS_FRACTION: f64 = 0.01;
+
+/// Mean molecular weight of the Bondi radius of the initial-model cap (the value of the
+/// engine's cap, [`Controls::initial_max_bondi_fraction`]).
+const BONDI_MU: f64 = 2.35;
+
+/// `set` with the radius cap of a bound initial model recomputed without the limit in core
+/// radii when the core is less than [`TINY_CORE_MASS_FRACTION`] of the planet's mass and that
+/// limit is the binding one.
+///
+/// Why: the limit in core radii rules out envelopes far larger than their core, a sign of an
+/// unbound start for a planet whose core carries the mass. For a gas giant on a tiny core
+/// (a coreless planet's stand-in core: 0.02 M⊕, 0.3 R⊕) the core is only the inner boundary
+/// of the envelope, and 20 core radii (6 R⊕) is far below any giant. The physical limits of
+/// a bound envelope, a fraction of the Hill radius (the Roche lobe in the fallback search)
+/// and of the Bondi radius at T_eq, still apply.
+fn with_tiny_core_cap<'a>(set: &Setup<'a>) -> Setup<'a> {
+    let m_p = set.m_core_g + set.m_env_g;
+    let core_cap_cm = set.controls.initial_max_core_radii * set.r_core_cm;
+    if set.m_core_g >= TINY_CORE_MASS_FRACTION * m_p || set.r_max_cm < core_cap_cm * (1.0 - 1e-12) {
+        return *set;
+    }
+    // T_eq⁴ = (1 − A) F / (4σ); R_Bondi = G M_p μ m_u / (2 k T_eq).
+    let t_eq_k = (set.f_bol * (1.0 - set.albedo) / (4.0 * kelvin_api::constants::SIGMA_SB_CGS))
+        .powf(0.25)
+        .max(1.0);
+    let r_bondi_cm = G_CGS * m_p * BONDI_MU * kelvin_api::constants::M_U_CGS
+        / (2.0 * kelvin_api::constants::K_BOLTZMANN_CGS * t_eq_k);
+    let cap_cm = (set.controls.initial_max_hill_fraction * set.r_hill_cm)
+        .min(set.controls.initial_max_bondi_fraction * r_bondi_cm);
+    Setup {
+        r_max_cm: cap_cm.max(set.r_max_cm),
+        ..*set
+    }
+}
+
+/// Outcome of one trial entropy of the hottest-bound search.
+enum Trial {
+    /// A converged static model below the radius cap.
+    Bound(Box<StaticModel>),
+    /// A converged static model at or above the radius cap: every hotter envelope is
+    /// larger still.
+    TooLarge,
+    /// No model (no compact shooting guess below the Hill limit, or Newton did not
+    /// converge): says nothing about hotter envelopes.
+    NoModel,
+}
+
+fn trial(set: &Setup<'_>, s_kb: f64, roots: &mut Vec<(f64, f64)>) -> Trial {
+    // The first-search root of the hottest colder envelope tried so far.
+    let hint = roots
+        .iter()
+        .filter(|(s, _)| *s < s_kb)
+        .max_by(|a, b| a.0.total_cmp(&b.0))
+        .map(|&(_, r)| r);
+    let (r, r0) = static_model_search(set, s_kb, hint);
+    if let Some(r0) = r0 {
+        roots.push((s_kb, r0));
+    }
+    match r {
+        Ok(m) if photo_radius(&m) < set.r_max_cm => Trial::Bound(Box::new(m)),
+        Ok(_) => Trial::TooLarge,
+        Err(_) => Trial::NoModel,
+    }
+}
+
+/// Result of the direct search: the entropy, its model, and whether the failure just above
+/// it was [`Trial::NoModel`] (a hotter bound envelope may then exist that shooting did not
+/// find).
+struct Direct {
+    s_kb: f64,
+    model: StaticModel,
+    open_above: bool,
+}
+
+/// Fraction of the radius cap above which a found envelope is not continued in flux: a
+/// hotter bound envelope could gain at most the last 2 % in radius (≈ 0.1 k_B/baryon for
+/// close-in giants).
+const NEAR_CAP_FRACTION: f64 = 0.98;
+
+/// The hottest bound envelope found by shooting at the planet's own irradiation: scan down
+/// from `s_hi` in steps of 0.5 k_B/baryon for the first bound model, then bisect the step
+/// above it to `tol`.
+fn hottest_bound_direct(
     set: &Setup<'_>,
     s_lo: f64,
     s_hi: f64,
     tol: f64,
-) -> Result<(f64, StaticModel), EngineError> {
-    let limit = set.r_max_cm;
-    let ok = |s: f64| -> Option<StaticModel> {
-        let r = static_model_at_entropy(set, s);
-        match r {
-            Ok(m) if photo_radius(&m) < limit => Some(m),
-            _ => None,
-        }
-    };
-    // Scan down from s_hi for the first bound model, then bisect the step above it.
+) -> Result<Direct, EngineError> {
     let step = 0.5;
-    let mut s_ok = f64::NAN;
-    let mut best = None;
+    let mut roots = Vec::new();
     let mut s = s_hi;
+    let mut found = None;
+    let mut open_above = false;
     while s >= s_lo - 1e-12 {
-        if let Some(m) = ok(s) {
-            s_ok = s;
-            best = Some((s, m));
-            break;
+        match trial(set, s, &mut roots) {
+            Trial::Bound(m) => {
+                found = Some((s, *m));
+                break;
+            }
+            Trial::TooLarge => open_above = false,
+            Trial::NoModel => open_above = true,
         }
         s -= step;
     }
-    let Some(mut best) = best else {
+    let Some((s_ok, model)) = found else {
         return Err(EngineError::InitialModel {
             reason: format!("no bound static envelope for s in [{s_lo}, {s_hi}] k_B/baryon"),
         });
+    };
+    let mut best = Direct {
+        s_kb: s_ok,
+        model,
+        open_above,
     };
     if s_ok >= s_hi {
         return Ok(best);
@@ -553,15 +842,54 @@ pub fn hottest_bound(
     let (mut lo, mut hi) = (s_ok, (s_ok + step).min(s_hi));
     while hi - lo > tol {
         let mid = 0.5 * (lo + hi);
-        match ok(mid) {
-            Some(m) => {
+        match trial(set, mid, &mut roots) {
+            Trial::Bound(m) => {
                 lo = mid;
-                best = (mid, m);
+                best.s_kb = mid;
+                best.model = *m;
             }
-            None => hi = mid,
+            Trial::TooLarge => {
+                hi = mid;
+                best.open_above = false;
+            }
+            Trial::NoModel => {
+                hi = mid;
+                best.open_above = true;
+            }
         }
     }
     Ok(best)
+}
+
+/// The hottest bound envelope: the largest s in [s_lo, s_hi] with a bound static model
+/// (τ = 2/3 radius below `set.r_max_cm`, see [`with_tiny_core_cap`]), to `tol` k_B/baryon.
+///
+/// First by shooting at the planet's own irradiation (a scan down from `s_hi` and a
+/// bisection). For close-in giants shooting fails at the hot entropies (the
+/// isothermal-over-adiabat guess is poor under a thick outer radiative zone) and can succeed
+/// only at a cold one, which would start the planet colder than it is at 0.3 Gyr. So when the
+/// entropy just above the one found had no model at all (rather than a model above the cap)
+/// and the model found is not already close to the cap, the continuation in flux
+/// ([`continue_in_flux`]) is tried over the entropies above, and the hotter of the two kept.
+pub fn hottest_bound(
+    set: &Setup<'_>,
+    s_lo: f64,
+    s_hi: f64,
+    tol: f64,
+) -> Result<(f64, StaticModel), EngineError> {
+    let set = with_tiny_core_cap(set);
+    let direct = hottest_bound_direct(&set, s_lo, s_hi, tol)?;
+    let near_cap = photo_radius(&direct.model) >= NEAR_CAP_FRACTION * set.r_max_cm;
+    if direct.open_above && !near_cap && direct.s_kb + tol < s_hi {
+        if let Ok(Some((s2, m2))) =
+            continue_in_flux_capped(&set, direct.s_kb, s_hi, 1e-3 * set.f_bol)
+        {
+            if s2 > direct.s_kb {
+                return Ok((s2, m2));
+            }
+        }
+    }
+    Ok((direct.s_kb, direct.model))
 }
 
 /// Solves the static problem (base entropy `s_c` in cgs, `s_kb` in k_B/baryon for messages)
@@ -583,7 +911,12 @@ fn solve_static(
         mode: Mode::StaticEntropy(s_c),
         boundary_guess: None,
     };
-    match solver::newton(&ctx, &mut model, &static_settings(set.controls)) {
+    match solver::newton_with(
+        &ctx,
+        &crate::mlt::Transport::from_controls(set.controls),
+        &mut model,
+        &static_settings(set.controls),
+    ) {
         Ok(mut res) => {
             solver::fill_photospheres(&ctx, &model, &mut res.system)
                 .map_err(StaticFailure::Physics)?;
@@ -643,6 +976,16 @@ pub fn continue_in_flux(
     s_hi: f64,
     f_min: f64,
 ) -> Result<Option<(f64, StaticModel)>, EngineError> {
+    continue_in_flux_capped(&with_tiny_core_cap(set), s_lo, s_hi, f_min)
+}
+
+/// [`continue_in_flux`] with the radius cap of `set` as given.
+fn continue_in_flux_capped(
+    set: &Setup<'_>,
+    s_lo: f64,
+    s_hi: f64,
+    f_min: f64,
+) -> Result<Option<(f64, StaticModel)>, EngineError> {
     let target = set.f_bol;
     let mut f_start = target / 10.0;
     let mut start = None;
@@ -654,8 +997,8 @@ pub fn continue_in_flux(
             domain_log: None,
             ..*set
         };
-        if let Ok(x) = hottest_bound(&low, s_lo, s_hi, set.controls.initial_s_tolerance_kb) {
-            start = Some(x);
+        if let Ok(d) = hottest_bound_direct(&low, s_lo, s_hi, set.controls.initial_s_tolerance_kb) {
+            start = Some((d.s_kb, d.model));
             break;
         }
         f_start /= 10.0;

@@ -1,0 +1,59 @@
+//! Initial models of close-in gas giants on tiny cores (CR16 Table 1, 0.02 AU): the
+//! hottest-bound search must find a hot start, so that the planet is as large at 0.3 Gyr as
+//! CR16's.
+#![allow(clippy::unwrap_used, clippy::expect_used, clippy::panic)]
+#![cfg(feature = "cr16")]
+
+use kelvin_api::constants::{M_EARTH_CGS, M_JUPITER_CGS};
+use kelvin_engine::adapters::Cr16Tables;
+use kelvin_engine::*;
+
+/// CR16 Table 1 (the project's transcription in reference/table1_jovian_radii.csv):
+/// radius [R⊕] at `age_gyr`, `a_au`, core `core_mearth`, total mass `mass_mjup`.
+fn table1(age_gyr: f64, a_au: f64, core_mearth: f64, mass_mjup: f64) -> f64 {
+    let path = concat!(
+        env!("CARGO_MANIFEST_DIR"),
+        "/../../reference/table1_jovian_radii.csv"
+    );
+    let text = std::fs::read_to_string(path).unwrap_or_else(|e| panic!("{path}: {e}"));
+    for line in text.lines().skip(1) {
+        let v: Vec<f64> = line.split(',').map(|x| x.trim().parse().unwrap()).collect();
+        if v[0] == age_gyr && v[1] == a_au && v[2] == core_mearth && v[3] == mass_mjup {
+            return v[4];
+        }
+    }
+    panic!("no Table 1 cell for {age_gyr} Gyr, {a_au} AU, {core_mearth} M⊕, {mass_mjup} M_J");
+}
+
+/// A coreless 1 M_J planet at 0.02 AU (the engine's 0.02 M⊕ stand-in core, as the Table 1
+/// experiment uses; 50/50 ice–rock, L_core = 0, no mass loss) with the default controls,
+/// hence with the cap of 20 core radii on the initial model, which the search must lift for
+/// a core of 6e-5 of the planet's mass. Before the fixes of the search the start was cold
+/// (s₀ ≈ 7.6 k_B/baryon, 12.9 R⊕ at 0.3 Gyr, −8 %) or, with the core-radii cap, missing.
+/// Tolerance 5 %: kelvin's Table 1 radii of hot starts at 0.045–1 AU agree with CR16 to a
+/// few per cent (physics differences, not the start).
+#[test]
+fn coreless_jupiter_at_0p02_au_starts_hot() {
+    let m_mearth = M_JUPITER_CGS / M_EARTH_CGS;
+    let core_mearth = 0.02;
+    let spec = PlanetSpec {
+        core_kind: CoreKind::IceRock5050,
+        a_au: Some(0.02),
+        flux_fearth: None,
+        mass_loss: false,
+        max_age_yr: 3e8,
+        ..PlanetSpec::with_total_mass(m_mearth, 1.0 - core_mearth / m_mearth)
+    };
+    let tables = Cr16Tables::load().unwrap();
+    let planet = spec.resolve().unwrap();
+    let phys = tables.physics_with(&spec, planet.m_core_g, false).unwrap();
+    let s = evolve(&spec, &phys, &Controls::default(), &mut NullObserver).unwrap();
+    assert_eq!(s.stop, StopReason::MaxAge, "{s:?}");
+    let r = s.final_row.as_ref().unwrap().radius_rearth;
+    let expected = table1(0.3, 0.02, 0.0, 1.0);
+    println!(
+        "coreless 1 M_J at 0.02 AU, 0.3 Gyr: kelvin {r:.3} vs CR16 {expected} R⊕, s0 = {:.3}",
+        s.initial_entropy_kb
+    );
+    assert!((r / expected - 1.0).abs() < 0.05, "{r} vs {expected}");
+}
