@@ -2,7 +2,6 @@
 //! and the hysteresis experiment (CR16 §4.4), computed and compared with the paper.
 
 use crate::cmd_reproduce::{jobs_or_cores, Experiment, ReproduceArgs};
-use kelvin::config::Config;
 use kelvin::experiments::massloss::{
     reproduce_benchmarks, reproduce_hysteresis, reproduce_kepler36,
 };
@@ -11,10 +10,7 @@ use std::path::PathBuf;
 
 /// Runs the experiment named in `a` (`--config` sets the physics; planets are set per run).
 pub fn run(a: &ReproduceArgs) -> Result<(), Box<dyn std::error::Error>> {
-    let base = match &a.config {
-        Some(p) => Config::from_file(p)?,
-        None => Config::default(),
-    };
+    let base = crate::cmd_reproduce::base_config(a)?;
     let name = match a.experiment {
         Experiment::Benchmarks => "benchmarks",
         Experiment::Kepler36 => "kepler36",

@@ -5,17 +5,13 @@
 //! `--no-giants` skips the gas-giant panel of `massradius`.
 
 use crate::cmd_reproduce::{jobs_or_cores, Experiment, ReproduceArgs};
-use kelvin::config::Config;
 use kelvin::experiments::population::{lowdensity, massradius, proxy, synth, tauenv};
 use std::io::IsTerminal;
 use std::path::PathBuf;
 
 /// Runs the experiment named in `a`.
 pub fn run(a: &ReproduceArgs) -> Result<(), Box<dyn std::error::Error>> {
-    let base = match &a.config {
-        Some(p) => Config::from_file(p)?,
-        None => Config::default(),
-    };
+    let base = crate::cmd_reproduce::base_config(a)?;
     let jobs = jobs_or_cores(a.jobs);
     let progress = std::io::stderr().is_terminal();
     let name = match a.experiment {

@@ -98,10 +98,7 @@ pub fn run(a: &ReproduceArgs) -> Result<(), Box<dyn std::error::Error>> {
         .clone()
         .unwrap_or_else(|| PathBuf::from("reference").join(file));
     let cells = read_radius_table(&reference)?;
-    let base = match &a.config {
-        Some(p) => Config::from_file(p)?,
-        None => Config::default(),
-    };
+    let base = base_config(a)?;
     let jobs = jobs_or_cores(a.jobs);
     let out = a
         .out
@@ -138,6 +135,14 @@ pub fn run(a: &ReproduceArgs) -> Result<(), Box<dyn std::error::Error>> {
     Ok(())
 }
 
+/// The base configuration of a reproduction: `--config` or the defaults.
+pub(crate) fn base_config(a: &ReproduceArgs) -> Result<Config, Box<dyn std::error::Error>> {
+    Ok(match &a.config {
+        Some(p) => Config::from_file(p)?,
+        None => Config::default(),
+    })
+}
+
 pub(crate) fn jobs_or_cores(jobs: Option<usize>) -> usize {
     jobs.unwrap_or_else(|| {
         std::thread::available_parallelism()
@@ -152,10 +157,7 @@ fn run_table4(a: &ReproduceArgs) -> Result<(), Box<dyn std::error::Error>> {
         .reference
         .clone()
         .unwrap_or_else(|| PathBuf::from("reference/table4_fit_coefficients.csv"));
-    let base = match &a.config {
-        Some(p) => Config::from_file(p)?,
-        None => Config::default(),
-    };
+    let base = base_config(a)?;
     let out = a
         .out
         .clone()

@@ -2,7 +2,6 @@
 //! no mass loss, radii at 0.3, 1 and 4.5 Gyr), computed and compared with the paper.
 
 use crate::cmd_reproduce::{jobs_or_cores, ReproduceArgs};
-use kelvin::config::Config;
 use kelvin::experiments::table1::reproduce_table1;
 use std::io::IsTerminal;
 use std::path::PathBuf;
@@ -13,10 +12,7 @@ pub fn run(a: &ReproduceArgs) -> Result<(), Box<dyn std::error::Error>> {
         .reference
         .clone()
         .unwrap_or_else(|| PathBuf::from("reference").join("table1_jovian_radii.csv"));
-    let base = match &a.config {
-        Some(p) => Config::from_file(p)?,
-        None => Config::default(),
-    };
+    let base = crate::cmd_reproduce::base_config(a)?;
     let out = a
         .out
         .clone()

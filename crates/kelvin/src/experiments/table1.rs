@@ -24,6 +24,7 @@
 //! Cells the paper left blank (`nan`) are computed and written too; the statistics are over
 //! the cells the paper has a value for.
 
+use super::tables::percentile;
 use super::tables::ReproduceError;
 use crate::config::{Config, CoreChoice};
 use crate::gridrun::Sampler;
@@ -421,16 +422,6 @@ pub struct AgeSummary {
     pub mean_rel: f64,
     /// Largest |ΔR/R| and its cell.
     pub worst: Option<(f64, Table1Cell)>,
-}
-
-fn percentile(sorted: &[f64], q: f64) -> f64 {
-    if sorted.is_empty() {
-        return f64::NAN;
-    }
-    let pos = q * (sorted.len() - 1) as f64;
-    let (i, w) = (pos.floor() as usize, pos.fract());
-    let j = (i + 1).min(sorted.len() - 1);
-    sorted[i] * (1.0 - w) + sorted[j] * w
 }
 
 /// Summarises the comparisons whose age is `age_gyr` (all of them for `None`).

@@ -135,7 +135,9 @@ pub struct Summary {
     pub worst: Option<(f64, RadiusCell)>,
 }
 
-fn percentile(sorted: &[f64], q: f64) -> f64 {
+/// The q-quantile of ascending `sorted` (linear interpolation between order statistics; NaN
+/// when empty).
+pub(crate) fn percentile(sorted: &[f64], q: f64) -> f64 {
     if sorted.is_empty() {
         return f64::NAN;
     }
