@@ -24,8 +24,8 @@
 //! Cells the paper left blank (`nan`) are computed and written too; the statistics are over
 //! the cells the paper has a value for.
 
-use super::tables::percentile;
 use super::tables::ReproduceError;
+use super::tables::{percentile, read_numeric_csv};
 use crate::config::{Config, CoreChoice};
 use crate::gridrun::Sampler;
 use crate::physics::SharedTables;
@@ -64,40 +64,13 @@ pub struct Table1Cell {
 /// Reads the Table 1 CSV ([`TABLE1_HEADER`]); lines starting with `#` are comments.
 /// Malformed input is refused with the 1-based line named.
 pub fn read_table1(path: &Path) -> Result<Vec<Table1Cell>, ReproduceError> {
-    let text = std::fs::read_to_string(path).map_err(|source| ReproduceError::Io {
-        path: path.to_path_buf(),
-        source,
-    })?;
     let bad = |line: usize, reason: String| ReproduceError::Reference {
         path: path.to_path_buf(),
         line,
         reason,
     };
-    let mut lines = text
-        .lines()
-        .enumerate()
-        .filter(|(_, l)| !l.starts_with('#'));
-    let (hline, header) = lines
-        .next()
-        .map(|(i, l)| (i + 1, l.trim()))
-        .unwrap_or((1, ""));
-    if header != TABLE1_HEADER {
-        return Err(bad(
-            hline,
-            format!("unexpected header `{header}` (expected `{TABLE1_HEADER}`)"),
-        ));
-    }
     let mut cells = Vec::new();
-    for (i, l) in lines {
-        let line = i + 1;
-        if l.trim().is_empty() {
-            continue;
-        }
-        let v: Vec<f64> = l
-            .split(',')
-            .map(|s| s.trim().parse::<f64>())
-            .collect::<Result<_, _>>()
-            .map_err(|e| bad(line, format!("not a number: {e}")))?;
+    for (line, v) in read_numeric_csv(path, TABLE1_HEADER)? {
         let [age_gyr, a_au, core_mass_mearth, mass_mjup, radius_rearth] = v[..] else {
             return Err(bad(line, format!("expected 5 columns, got {}", v.len())));
         };
@@ -141,9 +114,6 @@ pub fn read_table1(path: &Path) -> Result<Vec<Table1Cell>, ReproduceError> {
             mass_mjup,
             radius_rearth,
         });
-    }
-    if cells.is_empty() {
-        return Err(bad(hline, "no rows".into()));
     }
     Ok(cells)
 }

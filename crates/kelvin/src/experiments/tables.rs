@@ -58,8 +58,13 @@ pub struct RadiusCell {
     pub radius_rearth: f64,
 }
 
-/// Reads a Table 2/3 CSV (`flux_fearth,mass_mearth,f_env,radius_rearth`).
-pub fn read_radius_table(path: &Path) -> Result<Vec<RadiusCell>, ReproduceError> {
+/// The rows of a numeric reference CSV: lines starting with `#` and blank lines skipped, the
+/// first other line must equal `header`, every row holds as many numbers as the header names.
+/// Returns (1-based line, values) per row; malformed input is refused with the line named.
+pub(crate) fn read_numeric_csv(
+    path: &Path,
+    header: &str,
+) -> Result<Vec<(usize, Vec<f64>)>, ReproduceError> {
     let text = std::fs::read_to_string(path).map_err(|source| ReproduceError::Io {
         path: path.to_path_buf(),
         source,
@@ -73,11 +78,18 @@ pub fn read_radius_table(path: &Path) -> Result<Vec<RadiusCell>, ReproduceError>
         .lines()
         .enumerate()
         .filter(|(_, l)| !l.starts_with('#'));
-    let header = lines.next().map(|(_, l)| l.trim()).unwrap_or("");
-    if header != "flux_fearth,mass_mearth,f_env,radius_rearth" {
-        return Err(bad(1, format!("unexpected header `{header}`")));
+    let (hline, found) = lines
+        .next()
+        .map(|(i, l)| (i + 1, l.trim()))
+        .unwrap_or((1, ""));
+    if found != header {
+        return Err(bad(
+            hline,
+            format!("unexpected header `{found}` (expected `{header}`)"),
+        ));
     }
-    let mut cells = Vec::new();
+    let ncols = header.split(',').count();
+    let mut rows = Vec::new();
     for (i, l) in lines {
         if l.trim().is_empty() {
             continue;
@@ -87,20 +99,33 @@ pub fn read_radius_table(path: &Path) -> Result<Vec<RadiusCell>, ReproduceError>
             .map(|s| s.trim().parse::<f64>())
             .collect::<Result<_, _>>()
             .map_err(|e| bad(i + 1, format!("not a number: {e}")))?;
-        if v.len() != 4 {
-            return Err(bad(i + 1, format!("expected 4 columns, got {}", v.len())));
+        if v.len() != ncols {
+            return Err(bad(
+                i + 1,
+                format!("expected {ncols} columns, got {}", v.len()),
+            ));
         }
-        cells.push(RadiusCell {
-            flux_fearth: v[0],
-            mass_mearth: v[1],
-            f_env: v[2],
-            radius_rearth: v[3],
-        });
+        rows.push((i + 1, v));
     }
-    if cells.is_empty() {
-        return Err(bad(1, "no rows".into()));
+    if rows.is_empty() {
+        return Err(bad(hline, "no rows".into()));
     }
-    Ok(cells)
+    Ok(rows)
+}
+
+/// Reads a Table 2/3 CSV (`flux_fearth,mass_mearth,f_env,radius_rearth`).
+pub fn read_radius_table(path: &Path) -> Result<Vec<RadiusCell>, ReproduceError> {
+    Ok(
+        read_numeric_csv(path, "flux_fearth,mass_mearth,f_env,radius_rearth")?
+            .into_iter()
+            .map(|(_, v)| RadiusCell {
+                flux_fearth: v[0],
+                mass_mearth: v[1],
+                f_env: v[2],
+                radius_rearth: v[3],
+            })
+            .collect(),
+    )
 }
 
 /// kelvin's result for one cell.
