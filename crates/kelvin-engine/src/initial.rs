@@ -164,11 +164,12 @@ fn shoot(set: &Setup<'_>, r_surf: f64, l: f64, s_c: f64, keep: bool) -> Result<S
     // below the EOS tables, e.g. a cold adiabat at the low boundary pressure) but is
     // certainly colder than T_b (s(P, T_b) > s_c, s increasing with T), a marker one e-fold
     // below T_b: the guess then follows the isothermal layer, which does not need it.
-    let adiabat_or_colder = |ln_p: f64, guess: f64| -> Result<(f64, f64), PhysicsError> {
+    // Returns (ln T, ∇_ad, ln ρ), ln ρ being the adiabat's at that ln T (NaN for the marker).
+    let adiabat_or_colder = |ln_p: f64, guess: f64| -> Result<(f64, f64, f64), PhysicsError> {
         match adiabat_state(set.phys, set.comp, ln_p, s_c, guess) {
-            Ok(st) => Ok((st.ln_t, st.grad_ad.val.clamp(0.0, 1.0))),
+            Ok(st) => Ok((st.ln_t, st.grad_ad.val.clamp(0.0, 1.0), st.ln_rho.val)),
             Err(e) => match isothermal(ln_p) {
-                Ok((_, s_b)) if s_b > s_c => Ok((ln_t_b - 1.0, 0.0)),
+                Ok((_, s_b)) if s_b > s_c => Ok((ln_t_b - 1.0, 0.0, f64::NAN)),
                 _ => Err(e),
             },
         }
@@ -179,15 +180,11 @@ fn shoot(set: &Setup<'_>, r_surf: f64, l: f64, s_c: f64, keep: bool) -> Result<S
     // point (ln P, ln T, ∇_ad) for a first-order extrapolation.
     let state_at = |ln_p: f64, g: &mut (f64, f64, f64)| -> Result<(f64, f64), PhysicsError> {
         let guess = g.1 + g.2 * (ln_p - g.0);
-        let (lt, gad) = adiabat_or_colder(ln_p, guess)?;
+        let (lt, gad, ln_rho_ad) = adiabat_or_colder(ln_p, guess)?;
         *g = (ln_p, lt, gad);
         if lt >= ln_t_b {
-            let st = set
-                .phys
-                .eos
-                .eval_pt(set.comp, ln_p, lt)
-                .map_err(|source| PhysicsError::Eos { zone: 0, source })?;
-            return Ok((lt, st.ln_rho.val));
+            // The adiabat's own state at (ln P, lt): no second EOS call.
+            return Ok((lt, ln_rho_ad));
         }
         Ok((ln_t_b, isothermal(ln_p)?.0))
     };
