@@ -101,6 +101,52 @@ pub fn adiabat_state(
     })
 }
 
+/// Newton steps of [`adiabat_point`] below this end the iteration with a first-order
+/// correction of ln T and ln ρ: Newton's next step, and the error of the correction, are
+/// then ~(1e-6)² (quadratic convergence), below the 1e-9 of [`adiabat_state`].
+const ADIABAT_POINT_LAST_STEP: f64 = 1e-6;
+
+/// (ln T, ∇_ad, ln ρ) on the adiabat s at ln P for the shooting guess: as [`adiabat_state`],
+/// but the last Newton step is applied to ln T and (through ∂ ln ρ/∂ ln T) to ln ρ instead
+/// of confirmed by one more EOS call. ∇_ad is that of the last evaluated state.
+fn adiabat_point(
+    phys: &Physics,
+    comp: &Composition,
+    ln_p: f64,
+    s: f64,
+    ln_t_guess: f64,
+) -> Result<(f64, f64, f64), PhysicsError> {
+    let mut ln_t = ln_t_guess;
+    for _ in 0..40 {
+        let st = phys
+            .eos
+            .eval_pt(comp, ln_p, ln_t)
+            .map_err(|source| PhysicsError::Eos { zone: 0, source })?;
+        let d = st.s.d_ln_t;
+        if !(d.is_finite() && d > 0.0) {
+            return Err(PhysicsError::BadValue {
+                component: "eos",
+                what: "ds/dlnT on the adiabat",
+                value: d,
+            });
+        }
+        let step = (-(st.s.val - s) / d).clamp(-0.5, 0.5);
+        if step.abs() < ADIABAT_POINT_LAST_STEP {
+            return Ok((
+                ln_t + step,
+                st.grad_ad.val,
+                st.ln_rho.val + st.ln_rho.d_ln_t * step,
+            ));
+        }
+        ln_t += step;
+    }
+    Err(PhysicsError::BadValue {
+        component: "eos",
+        what: "adiabat temperature (no convergence) at ln P",
+        value: ln_p,
+    })
+}
+
 /// One point of a shooting profile.
 #[derive(Debug, Clone, Copy)]
 struct Point {
@@ -124,8 +170,11 @@ struct Shot {
     ln_p_b: f64,
 }
 
-/// Step of the shooting integration in ln P where r and m change slowly.
-const H_LNP: f64 = 0.1;
+/// Step of the shooting integration in ln P where r and m change slowly. 0.2 (was 0.1):
+/// the shot is the Newton solve's guess and the bound test of the entropy search; on 60
+/// population planets the final radii moved by ≤ 7e-5 relative and the search took 15 %
+/// less time.
+const H_LNP: f64 = 0.2;
 /// Largest relative change of r or m over one shooting step (see [`shoot`]).
 const MAX_REL_CHANGE: f64 = 0.2;
 /// Smallest shooting step in ln P (with MAX_POINTS steps, a shot that needs less ends
@@ -166,8 +215,8 @@ fn shoot(set: &Setup<'_>, r_surf: f64, l: f64, s_c: f64, keep: bool) -> Result<S
     // below T_b: the guess then follows the isothermal layer, which does not need it.
     // Returns (ln T, ∇_ad, ln ρ), ln ρ being the adiabat's at that ln T (NaN for the marker).
     let adiabat_or_colder = |ln_p: f64, guess: f64| -> Result<(f64, f64, f64), PhysicsError> {
-        match adiabat_state(set.phys, set.comp, ln_p, s_c, guess) {
-            Ok(st) => Ok((st.ln_t, st.grad_ad.val.clamp(0.0, 1.0), st.ln_rho.val)),
+        match adiabat_point(set.phys, set.comp, ln_p, s_c, guess) {
+            Ok((lt, gad, lr)) => Ok((lt, gad.clamp(0.0, 1.0), lr)),
             Err(e) => match isothermal(ln_p) {
                 Ok((_, s_b)) if s_b > s_c => Ok((ln_t_b - 1.0, 0.0, f64::NAN)),
                 _ => Err(e),
