@@ -844,6 +844,9 @@ fn evolve_from(
     let mut steps = 0usize;
     let mut mass_lost = 0.0_f64;
     let mut dt = c.dt_initial_yr * YEAR_S;
+    // The model before the last accepted step and that step's Δt: the Newton start of the
+    // next step is extrapolated from them (see [`predict`]).
+    let mut previous: Option<(Model, f64)> = None;
     let l_radio0 = phys.core.l_radio_erg_s(model.m_core_g, 0.0)?;
     let e0 = total_energy(&model, &sys, run.cv_mcore);
     let mut e_out = 0.0_f64; // ∫(L_int − L_radio) dt
@@ -960,12 +963,20 @@ fn evolve_from(
         let mut domain_failure: Option<String> = None;
         // Δt and change ratio of the last redo of this step.
         let mut last_redo: Option<(f64, f64)> = None;
+        // Whether the attempts of this step start Newton from the extrapolated state; off
+        // after an attempt with it failed.
+        let mut use_predictor = previous.is_some();
         let outcome = loop {
             rate = EscapeRate {
                 mdot_g_s: extrapolated_rate(rate_now.mdot_g_s, slope, dt),
                 ..rate_now
             };
-            let res = attempt_step(run, &model, &s_prev, &sys, dt, rate, &comp, &settings);
+            let pred = if use_predictor {
+                previous.as_ref().map(|(m, d)| (m, *d))
+            } else {
+                None
+            };
+            let res = attempt_step(run, &model, &s_prev, &sys, dt, rate, &comp, &settings, pred);
             match res {
                 Ok((trial, trial_sys, it, dm_removed, ratio)) => {
                     iters_here += it;
@@ -988,6 +999,12 @@ fn evolve_from(
                         continue;
                     }
                     break Ok((trial, trial_sys, dm_removed, ratio));
+                }
+                Err(_) if use_predictor => {
+                    // Try the same Δt once more from the unextrapolated state (the
+                    // extrapolation may leave a table or Newton's basin).
+                    iters_here += c.newton_max_iterations;
+                    use_predictor = false;
                 }
                 Err(fail) => {
                     if fail.domain {
@@ -1049,7 +1066,7 @@ fn evolve_from(
         };
         // Accept.
         prev_rate = Some((rate_now.mdot_g_s, model.age_s));
-        model = trial;
+        previous = Some((std::mem::replace(&mut model, trial), dt));
         sys = trial_sys;
         s_prev = sys.zones.iter().map(|z| z.s).collect();
         mass_lost += dm_removed;
@@ -1270,6 +1287,40 @@ impl StepFailure {
     }
 }
 
+/// Largest relative change of a face's L that [`predict`] extrapolates.
+const PREDICTOR_MAX_DL_FRACTION: f64 = 0.1;
+
+/// Largest Δt ratio over which [`predict`] extrapolates.
+const PREDICTOR_MAX_DT_RATIO: f64 = 2.0;
+
+/// Newton's start for the next step: the change over the last accepted step (`before` →
+/// `model`), scaled by the ratio of the time steps, added to the trial state (linear
+/// extrapolation in time of ln r, ln T, L and, without mass removal, ln P; with mass removal
+/// the pressures were already re-integrated from the boundary). Only where the remeshed
+/// trial has the zones of both models; Newton's converged result does not depend on it,
+/// only its iteration count.
+fn predict(trial: &mut Model, model: &Model, before: &Model, dt_ratio: f64, mass_removed: bool) {
+    let n = trial.n();
+    if model.n() != n || before.n() != n || !(dt_ratio.is_finite() && dt_ratio > 0.0) {
+        return;
+    }
+    let f = dt_ratio.min(PREDICTOR_MAX_DT_RATIO);
+    for k in 0..n {
+        trial.ln_r[k] += f * (model.ln_r[k] - before.ln_r[k]);
+        trial.ln_t[k] += f * (model.ln_t[k] - before.ln_t[k]);
+        // L only where it changes slowly: where it does not (the first years, L near zero
+        // in an isothermal layer, where Newton's corrections of L are near-null directions),
+        // an extrapolated L led Newton to states it accepted but could not continue from.
+        let dl = f * (model.l[k] - before.l[k]);
+        if dl.abs() < PREDICTOR_MAX_DL_FRACTION * model.l[k].abs() {
+            trial.l[k] += dl;
+        }
+        if !mass_removed {
+            trial.ln_p[k] += f * (model.ln_p[k] - before.ln_p[k]);
+        }
+    }
+}
+
 #[allow(clippy::too_many_arguments)]
 fn attempt_step(
     run: &Run<'_>,
@@ -1280,6 +1331,7 @@ fn attempt_step(
     rate: EscapeRate,
     comp: &kelvin_api::Composition,
     settings: &NewtonSettings,
+    predictor: Option<(&Model, f64)>,
 ) -> Result<Attempt, StepFailure> {
     let c = run.controls;
     let phys = run.phys;
@@ -1290,7 +1342,7 @@ fn attempt_step(
         removed = remesh::remove_mass(&mut trial, &mut sp, rate.mdot_g_s * dt);
         remesh::rebalance_pressure(&mut trial, sys.boundary.ln_p.exp());
     }
-    remesh::remesh(
+    let remeshed = remesh::remesh(
         &mut trial,
         &mut sp,
         phys,
@@ -1299,6 +1351,16 @@ fn attempt_step(
         sys.boundary.ln_t,
         c,
     );
+    if removed > 0.0 {
+        // The remeshed surface zones: pressures from the boundary down, then radii from the
+        // core up, so that Newton starts from hydrostatic, mass-consistent zones.
+        remesh::rebalance_pressure(&mut trial, sys.boundary.ln_p.exp());
+        remesh::rebalance_radius(&mut trial, phys, comp);
+    }
+    let _ = remeshed;
+    if let Some((before, dt_before)) = predictor {
+        predict(&mut trial, model, before, dt / dt_before, removed > 0.0);
+    }
     let n = trial.n();
     trial.age_s = model.age_s + dt;
     let l_radio = phys
