@@ -75,11 +75,18 @@ fn h2_internal(ln_t: f64) -> (D2, D2) {
     // Rotation: sums S_n = Σ g (2J+1) ε^n e^{−ε}, ε = θ J (J+1) / T.
     let j_max = ((60.0 * t / theta_rot).sqrt() as usize) + 2;
     let (mut s0, mut s1, mut s2, mut s3) = (0.0, 0.0, 0.0, 0.0);
+    // e^{−ε_J} by recurrence, e^{−ε_{J+1}} = e^{−ε_J} a^{J+1} with a = e^{−2θ/T}: one exp
+    // per call instead of one per level (the relative round-off grows like J · 1e-16).
+    let a = (-2.0 * theta_rot / t).exp();
+    let mut boltz = 1.0; // e^{−ε_J}
+    let mut a_pow = a; // a^{J+1}
     for j in 0..=j_max {
         let jf = j as f64;
         let eps = theta_rot * jf * (jf + 1.0) / t;
         let g = if j % 2 == 0 { 1.0 } else { 3.0 } * (2.0 * jf + 1.0);
-        let w = g * (-eps).exp();
+        let w = g * boltz;
+        boltz *= a_pow;
+        a_pow *= a;
         s0 += w;
         s1 += w * eps;
         s2 += w * eps * eps;
