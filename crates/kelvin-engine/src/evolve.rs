@@ -1342,7 +1342,7 @@ fn attempt_step(
         removed = remesh::remove_mass(&mut trial, &mut sp, rate.mdot_g_s * dt);
         remesh::rebalance_pressure(&mut trial, sys.boundary.ln_p.exp());
     }
-    let remeshed = remesh::remesh(
+    remesh::remesh(
         &mut trial,
         &mut sp,
         phys,
@@ -1351,13 +1351,7 @@ fn attempt_step(
         sys.boundary.ln_t,
         c,
     );
-    if removed > 0.0 {
-        // The remeshed surface zones: pressures from the boundary down, then radii from the
-        // core up, so that Newton starts from hydrostatic, mass-consistent zones.
-        remesh::rebalance_pressure(&mut trial, sys.boundary.ln_p.exp());
-        remesh::rebalance_radius(&mut trial, phys, comp);
-    }
-    let _ = remeshed;
+
     if let Some((before, dt_before)) = predictor {
         predict(&mut trial, model, before, dt / dt_before, removed > 0.0);
     }

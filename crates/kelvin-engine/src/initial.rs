@@ -73,32 +73,7 @@ pub fn adiabat_state(
     s: f64,
     ln_t_guess: f64,
 ) -> Result<kelvin_api::EosState, PhysicsError> {
-    let mut ln_t = ln_t_guess;
-    for _ in 0..40 {
-        let st = phys
-            .eos
-            .eval_pt(comp, ln_p, ln_t)
-            .map_err(|source| PhysicsError::Eos { zone: 0, source })?;
-        let f = st.s.val - s;
-        let d = st.s.d_ln_t;
-        if !(d.is_finite() && d > 0.0) {
-            return Err(PhysicsError::BadValue {
-                component: "eos",
-                what: "ds/dlnT on the adiabat",
-                value: d,
-            });
-        }
-        let step = (-f / d).clamp(-0.5, 0.5);
-        if step.abs() < 1e-9 {
-            return Ok(st);
-        }
-        ln_t += step;
-    }
-    Err(PhysicsError::BadValue {
-        component: "eos",
-        what: "adiabat temperature (no convergence) at ln P",
-        value: ln_p,
-    })
+    adiabat_newton(phys, comp, ln_p, s, ln_t_guess, 1e-9).map(|(st, _)| st)
 }
 
 /// Newton steps of [`adiabat_point`] below this end the iteration with a first-order
@@ -116,6 +91,24 @@ fn adiabat_point(
     s: f64,
     ln_t_guess: f64,
 ) -> Result<(f64, f64, f64), PhysicsError> {
+    let (st, step) = adiabat_newton(phys, comp, ln_p, s, ln_t_guess, ADIABAT_POINT_LAST_STEP)?;
+    Ok((
+        st.ln_t + step,
+        st.grad_ad.val,
+        st.ln_rho.val + st.ln_rho.d_ln_t * step,
+    ))
+}
+
+/// Newton in ln T for s(ln P, ln T) = s until the next step is below `last_step`: the last
+/// evaluated state and that (not taken) step.
+fn adiabat_newton(
+    phys: &Physics,
+    comp: &Composition,
+    ln_p: f64,
+    s: f64,
+    ln_t_guess: f64,
+    last_step: f64,
+) -> Result<(kelvin_api::EosState, f64), PhysicsError> {
     let mut ln_t = ln_t_guess;
     for _ in 0..40 {
         let st = phys
@@ -131,12 +124,8 @@ fn adiabat_point(
             });
         }
         let step = (-(st.s.val - s) / d).clamp(-0.5, 0.5);
-        if step.abs() < ADIABAT_POINT_LAST_STEP {
-            return Ok((
-                ln_t + step,
-                st.grad_ad.val,
-                st.ln_rho.val + st.ln_rho.d_ln_t * step,
-            ));
+        if step.abs() < last_step {
+            return Ok((st, step));
         }
         ln_t += step;
     }

@@ -26,21 +26,7 @@ pub fn remove_mass(model: &mut Model, s_prev: &mut Vec<f64>, dm_remove: f64) -> 
     let mut removed = 0.0;
     while rem > 0.0 && model.n() > 2 {
         if model.dm[0] > rem {
-            // The zone keeps its density: its top face moves in with its volume,
-            // r_top³ = r_bot³ + (r_top,old³ − r_bot³) dm_new/dm_old (otherwise its mass
-            // equation starts Newton off by dm_old/dm_new − 1).
-            let (dm_old, dm_new) = (model.dm[0], model.dm[0] - rem);
-            let r_bot3 = if model.n() > 1 {
-                (3.0 * model.ln_r[1]).exp()
-            } else {
-                model.r_core_cm.powi(3)
-            };
-            let r_top3 = (3.0 * model.ln_r[0]).exp();
-            let r_new3 = r_bot3 + (r_top3 - r_bot3) * (dm_new / dm_old);
-            if r_new3 > r_bot3 && r_new3.is_finite() {
-                model.ln_r[0] = r_new3.ln() / 3.0;
-            }
-            model.dm[0] = dm_new;
+            model.dm[0] -= rem;
             removed += rem;
             rem = 0.0;
         } else {
@@ -89,30 +75,6 @@ pub fn rebalance_pressure(model: &mut Model, p_b: f64) {
         model.ln_t[k] = old_t[k] + grad * (lp - old_p[k]);
         model.ln_p[k] = lp;
     }
-}
-
-/// Re-derives every face radius from the mass equation, r_k³ = r_{k+1}³ + 3 dm_k /
-/// (4π ρ(P_k, T_k)), up from the core: called after mass removal ([`rebalance_pressure`]
-/// decompresses the outer zones) and after a remesh (a split zone's children move the
-/// bottom face of the zone above). Without it those mass equations start Newton off by
-/// 10⁰–10¹ after every mass-loss step. Leaves the radii unchanged if the EOS fails on the
-/// way (Newton then starts from them as before).
-pub fn rebalance_radius(model: &mut Model, phys: &Physics, comp: &Composition) {
-    use std::f64::consts::PI;
-    let n = model.n();
-    let mut r3 = model.r_core_cm.powi(3);
-    let mut new_r = vec![0.0; n];
-    for k in (0..n).rev() {
-        let Ok(st) = phys.eos.eval_pt(comp, model.ln_p[k], model.ln_t[k]) else {
-            return;
-        };
-        r3 += 3.0 * model.dm[k] / (4.0 * PI * st.ln_rho.val.exp());
-        new_r[k] = r3.ln() / 3.0;
-        if !new_r[k].is_finite() {
-            return;
-        }
-    }
-    model.ln_r.copy_from_slice(&new_r);
 }
 
 /// The ideal mesh for the current model, given the boundary pressure.
@@ -253,7 +215,6 @@ pub fn remesh(
             if ok {
                 // Face radii from the children's densities, integrating the mass equation
                 // up from the parent's bottom face: r_j³ = r_{j+1}³ + 3 dm_j / (4π ρ_j).
-                // (The faces above are made consistent by [`rebalance_radius`] afterwards.)
                 let mut r3 = r_bot.powi(3);
                 let mut new_r = vec![0.0; pieces];
                 for j in (0..pieces).rev() {
