@@ -1000,12 +1000,6 @@ fn evolve_from(
                     }
                     break Ok((trial, trial_sys, dm_removed, ratio));
                 }
-                Err(_) if use_predictor => {
-                    // Try the same Δt once more from the unextrapolated state (the
-                    // extrapolation may leave a table or Newton's basin).
-                    iters_here += c.newton_max_iterations;
-                    use_predictor = false;
-                }
                 Err(fail) => {
                     if fail.domain {
                         if domain_failure.is_none() {
@@ -1015,6 +1009,12 @@ fn evolve_from(
                     }
                     let msg = fail.msg;
                     iters_here += c.newton_max_iterations;
+                    if use_predictor {
+                        // Try the same Δt once more from the unextrapolated state (the
+                        // extrapolation may leave a table or Newton's basin).
+                        use_predictor = false;
+                        continue;
+                    }
                     retries_here += 1;
                     total_retries += 1;
                     if retries_here > c.max_retries_per_step
