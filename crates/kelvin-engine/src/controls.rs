@@ -105,7 +105,7 @@ impl Default for Controls {
             mesh_uniform_weight: 1.0,
             remesh_split_ratio: 2.5,
             remesh_merge_ratio: 0.3,
-            newton_max_iterations: 20,
+            newton_max_iterations: 40,
             static_max_iterations: 120,
             newton_tol_correction: 1e-8,
             newton_tol_residual: 1e-8,
