@@ -244,3 +244,35 @@ pub fn mu_molecular(x: f64, y: f64, z: f64, mu_z: f64) -> f64 {
     let a_he = M_HELIUM_CGS / M_U_CGS;
     1.0 / (x / (2.0 * a_h) + y / a_he + z / mu_z)
 }
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    /// ln of the ortho/para-weighted rotational sum Σ g_J (2J+1) e^{−θ J(J+1)/T}, each
+    /// Boltzmann factor evaluated directly (the definition the recurrence must reproduce).
+    fn ln_q_rot_direct(t: f64) -> f64 {
+        let theta = c2_cm_k() * H2_B0_CM;
+        let j_max = ((60.0 * t / theta).sqrt() as usize) + 2;
+        (0..=j_max)
+            .map(|j| {
+                let jf = j as f64;
+                let g = if j % 2 == 0 { 1.0 } else { 3.0 };
+                g * (2.0 * jf + 1.0) * (-theta * jf * (jf + 1.0) / t).exp()
+            })
+            .sum::<f64>()
+            .ln()
+    }
+
+    #[test]
+    fn rotational_sum_by_recurrence_equals_the_direct_sum() {
+        for t in [30.0, 126.0, 300.0, 1000.0, 3000.0, 10_000.0] {
+            let (ln_q, _) = h2_internal(f64::ln(t));
+            // ln q_int = ln q_rot + ln q_vib, with ln q_vib = −ln(1 − e^{−θ_vib/T}).
+            let x = c2_cm_k() * H2_NU_VIB_CM / t;
+            let ln_q_vib = -(1.0 - (-x).exp()).ln();
+            let err = (ln_q.v - ln_q_vib - ln_q_rot_direct(t)).abs();
+            assert!(err < 1e-12, "T = {t} K: |Δ ln q_rot| = {err:e}");
+        }
+    }
+}
