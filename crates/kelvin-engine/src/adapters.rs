@@ -230,10 +230,12 @@ impl MassLoss for PlanetEscape {
 
 /// RK4 step in ln P of the τ = 2/3 and τ_v = 1 integrations above the boundary
 /// (`kelvin-planet`'s `photosphere_step_ln_p`, default 0.02). These run once per attempted
-/// step and were a third of the run time of a track at 0.02; at 0.1 the RK4 error (∝ h⁴)
-/// of the photospheric radius offset is ~6e-5 relative, far below the 0.5 % convergence
-/// requirement on R (checked against 0.02 on the CR16 Table 2 cells: see the engine report).
-pub const PHOTOSPHERE_STEP_LN_P: f64 = 0.1;
+/// step and were a third of the run time of a track at 0.02. At 0.1 the RK4 error (∝ h⁴)
+/// of the photospheric radius offset is ~6e-5 relative (checked against 0.02 on the CR16
+/// Table 2 cells); at 0.25 it is ~40× that, a few 1e-6 of R: on 60 population planets
+/// (mass loss on, R_p from τ_v = 1) the 4.5 Gyr radii moved by ≤ 9e-7 and the masses by
+/// ≤ 2e-8 against 0.1, for 8 % less time.
+pub const PHOTOSPHERE_STEP_LN_P: f64 = 0.25;
 
 /// The shared tables of CR16's microphysics (SCvH95 EOS, MESA r7623 opacities), loaded
 /// once and shared by every run.
