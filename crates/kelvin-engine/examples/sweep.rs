@@ -14,34 +14,69 @@ use kelvin_engine::adapters::Cr16Tables;
 use kelvin_engine::*;
 use std::collections::BTreeMap;
 
-fn list(v: &str) -> Vec<f64> {
+/// A comma-separated list of numbers after `flag`.
+fn list(flag: &str, v: &str) -> Result<Vec<f64>, String> {
     v.split(',')
-        .map(|x| x.trim().parse().expect("a comma-separated list of numbers"))
+        .map(|x| {
+            x.trim()
+                .parse()
+                .map_err(|_| format!("{flag}: `{x}` is not a number (expected e.g. 1,3,10)"))
+        })
         .collect()
 }
 
-fn main() {
-    let args: Vec<String> = std::env::args().collect();
+/// The grid and thread count from the command line.
+fn parse_args(args: &[String]) -> Result<(SweepGrid, Option<usize>), String> {
     let mut grid = SweepGrid::default();
     let mut threads: Option<usize> = None;
     let mut i = 1;
     while i < args.len() {
-        let val = || args.get(i + 1).cloned().expect("a value after the flag");
-        match args[i].as_str() {
-            "--threads" => threads = Some(val().parse().expect("--threads N")),
-            "--masses" => grid.mass_mearth = list(&val()),
-            "--f-env" => grid.f_env = list(&val()),
-            "--fluxes" => grid.flux_fearth = list(&val()),
-            other => panic!("unknown argument {other} (--threads, --masses, --f-env, --fluxes)"),
+        let flag = args[i].as_str();
+        let val = args
+            .get(i + 1)
+            .ok_or_else(|| format!("{flag} needs a value"))?;
+        match flag {
+            "--threads" => {
+                threads = Some(
+                    val.parse()
+                        .map_err(|_| format!("--threads: `{val}` is not a thread count"))?,
+                )
+            }
+            "--masses" => grid.mass_mearth = list(flag, val)?,
+            "--f-env" => grid.f_env = list(flag, val)?,
+            "--fluxes" => grid.flux_fearth = list(flag, val)?,
+            other => {
+                return Err(format!(
+                    "unknown argument {other} (--threads, --masses, --f-env, --fluxes)"
+                ))
+            }
         }
         i += 2;
     }
+    Ok((grid, threads))
+}
+
+fn main() {
+    let args: Vec<String> = std::env::args().collect();
+    let (grid, threads) = match parse_args(&args) {
+        Ok(x) => x,
+        Err(e) => {
+            eprintln!("sweep: {e}");
+            std::process::exit(2);
+        }
+    };
     let mut builder = rayon::ThreadPoolBuilder::new();
     if let Some(n) = threads {
         builder = builder.num_threads(n);
     }
-    let pool = builder.build().unwrap();
-    let tables = Cr16Tables::load().unwrap();
+    let pool = builder.build().unwrap_or_else(|e| {
+        eprintln!("sweep: thread pool: {e}");
+        std::process::exit(1);
+    });
+    let tables = Cr16Tables::load().unwrap_or_else(|e| {
+        eprintln!("sweep: tables: {e}");
+        std::process::exit(1);
+    });
     let t = std::time::Instant::now();
     let rep = pool.install(|| sweep(&grid, &Controls::default(), |p| tables.physics_for(p)));
     let wall = t.elapsed().as_secs_f64();
