@@ -8,9 +8,10 @@
     clippy::needless_range_loop
 )]
 
-use kelvin_api::constants::{G_CGS, M_EARTH_CGS, YEAR_S};
+mod common;
+use common::setup_static;
+use kelvin_api::constants::G_CGS;
 use kelvin_api::Composition;
-use kelvin_engine::initial::{static_model_at_entropy, Setup, StaticModel};
 use kelvin_engine::mlt::{mlt_gradient, u_parameter, Convection, Transport};
 use kelvin_engine::solver::{assemble_with, Context, Mode, System};
 use kelvin_engine::testing::standin_physics;
@@ -148,26 +149,6 @@ fn u_parameter_of_a_solar_like_convection_zone() {
     );
 }
 
-fn setup_static(phys: &Physics, comp: &Composition, controls: &Controls, s_kb: f64) -> StaticModel {
-    let m_core = 4.9 * M_EARTH_CGS;
-    let r_core = phys.core.radius_cm(m_core).unwrap();
-    let a = 0.1 * kelvin_api::constants::AU_CGS;
-    let set = Setup {
-        phys,
-        comp,
-        m_core_g: m_core,
-        r_core_cm: r_core,
-        m_env_g: 0.1 * M_EARTH_CGS,
-        f_bol: phys.host.f_bol_erg_cm2_s(0.0, a).unwrap(),
-        albedo: 0.0,
-        r_hill_cm: 1e11,
-        r_max_cm: 1e11,
-        controls,
-        domain_log: None,
-    };
-    static_model_at_entropy(&set, s_kb).unwrap()
-}
-
 /// The analytic Jacobian against central differences (as tests/solver_standin.rs does for
 /// the adiabatic transport), entry by entry; returns the number of convective faces.
 fn fd_check(ctx: &Context<'_>, tr: &Transport, model: &Model, tol: f64) -> usize {
@@ -271,31 +252,8 @@ fn analytic_jacobian_matches_finite_differences_with_mlt() {
         ..Controls::default()
     };
     let sm = setup_static(&phys, &comp, &c, 8.0);
-    let mut model = sm.model.clone();
-    for k in 0..model.n() {
-        model.ln_t[k] += 0.01 * ((k as f64) * 0.7).sin();
-        model.l[k] *= 1.0 + 0.05 * ((k as f64) * 1.3).cos();
-    }
-    let s_prev: Vec<f64> = sm.system.zones.iter().map(|z| z.s * (1.0 + 1e-4)).collect();
-    let ctx = Context {
-        phys: &phys,
-        comp: &comp,
-        age_s: 1e6 * YEAR_S,
-        f_bol: phys
-            .host
-            .f_bol_erg_cm2_s(0.0, 0.1 * kelvin_api::constants::AU_CGS)
-            .unwrap(),
-        albedo: 0.0,
-        l_scale: model.l[0].abs(),
-        mode: Mode::Evolve {
-            dt_s: 1e4 * YEAR_S,
-            s_prev: &s_prev,
-            t_base_prev: model.ln_t[model.n() - 1].exp() * 1.001,
-            cv_mcore: 1e7 * 4.9 * M_EARTH_CGS,
-            l_radio: 1e20,
-        },
-        boundary_guess: None,
-    };
+    let (model, s_prev) = common::perturbed(&sm);
+    let ctx = common::evolve_context(&phys, &comp, &model, &s_prev);
     let conv = fd_check(&ctx, &mlt(), &model, 1e-5);
     assert!(conv > 10, "only {conv} convective faces exercised");
     let sys = assemble_with(&ctx, &mlt(), &model, false).unwrap();

@@ -6,33 +6,14 @@
     clippy::needless_range_loop
 )]
 
+mod common;
+use common::setup_static;
 use kelvin_api::constants::{G_CGS, M_EARTH_CGS, YEAR_S};
 use kelvin_api::Composition;
-use kelvin_engine::initial::{static_model_at_entropy, Setup, StaticModel};
 use kelvin_engine::solver::{assemble, Context, Mode};
 use kelvin_engine::testing::standin_physics;
 use kelvin_engine::*;
 use std::f64::consts::PI;
-
-fn setup_static(phys: &Physics, comp: &Composition, controls: &Controls, s_kb: f64) -> StaticModel {
-    let m_core = 4.9 * M_EARTH_CGS;
-    let r_core = phys.core.radius_cm(m_core).unwrap();
-    let a = 0.1 * kelvin_api::constants::AU_CGS;
-    let set = Setup {
-        phys,
-        comp,
-        m_core_g: m_core,
-        r_core_cm: r_core,
-        m_env_g: 0.1 * M_EARTH_CGS,
-        f_bol: phys.host.f_bol_erg_cm2_s(0.0, a).unwrap(),
-        albedo: 0.0,
-        r_hill_cm: 1e11,
-        r_max_cm: 1e11,
-        controls,
-        domain_log: None,
-    };
-    static_model_at_entropy(&set, s_kb).unwrap()
-}
 
 #[test]
 fn static_model_satisfies_hydrostatic_equilibrium_and_the_virial_theorem() {
@@ -148,32 +129,8 @@ fn analytic_jacobian_matches_finite_differences_block_by_block() {
         ..Controls::default()
     };
     let sm = setup_static(&phys, &comp, &c, 8.0);
-    let mut model = sm.model.clone();
-    // Perturb away from equilibrium so every term is exercised.
-    for k in 0..model.n() {
-        model.ln_t[k] += 0.01 * ((k as f64) * 0.7).sin();
-        model.l[k] *= 1.0 + 0.05 * ((k as f64) * 1.3).cos();
-    }
-    let s_prev: Vec<f64> = sm.system.zones.iter().map(|z| z.s * (1.0 + 1e-4)).collect();
-    let ctx = Context {
-        phys: &phys,
-        comp: &comp,
-        age_s: 1e6 * YEAR_S,
-        f_bol: phys
-            .host
-            .f_bol_erg_cm2_s(0.0, 0.1 * kelvin_api::constants::AU_CGS)
-            .unwrap(),
-        albedo: 0.0,
-        l_scale: model.l[0].abs(),
-        mode: Mode::Evolve {
-            dt_s: 1e4 * YEAR_S,
-            s_prev: &s_prev,
-            t_base_prev: model.ln_t[model.n() - 1].exp() * 1.001,
-            cv_mcore: 1e7 * 4.9 * M_EARTH_CGS,
-            l_radio: 1e20,
-        },
-        boundary_guess: None,
-    };
+    let (model, s_prev) = common::perturbed(&sm);
+    let ctx = common::evolve_context(&phys, &comp, &model, &s_prev);
     fd_check(&ctx, &model);
     let ctx_static = Context {
         mode: Mode::StaticEntropy(8.0 * kelvin_engine::solver::S_UNIT),
