@@ -243,6 +243,23 @@ fn check_faces(ctx: &Context<'_>, model: &Model, sys: &System, alpha: f64) {
     }
 }
 
+/// The Jacobian and face checks with α = 2 (efficient convection) and α = 1e-3 (inefficient:
+/// U ≫ 1 in most faces, which exercises the ∂∇/∂U terms); returns the convective faces of
+/// the first.
+fn check_efficient_and_weak(ctx: &Context<'_>, model: &Model, tol: f64) -> usize {
+    let conv = fd_check(ctx, &mlt(), model, tol);
+    let sys = assemble_with(ctx, &mlt(), model, false).unwrap();
+    check_faces(ctx, model, &sys, 2.0);
+    let weak = Transport {
+        mlt_alpha: 1e-3,
+        ..mlt()
+    };
+    fd_check(ctx, &weak, model, tol);
+    let sys = assemble_with(ctx, &weak, model, false).unwrap();
+    check_faces(ctx, model, &sys, 1e-3);
+    conv
+}
+
 #[test]
 fn analytic_jacobian_matches_finite_differences_with_mlt() {
     let phys = standin_physics();
@@ -254,18 +271,8 @@ fn analytic_jacobian_matches_finite_differences_with_mlt() {
     let sm = setup_static(&phys, &comp, &c, 8.0);
     let (model, s_prev) = common::perturbed(&sm);
     let ctx = common::evolve_context(&phys, &comp, &model, &s_prev);
-    let conv = fd_check(&ctx, &mlt(), &model, 1e-5);
+    let conv = check_efficient_and_weak(&ctx, &model, 1e-5);
     assert!(conv > 10, "only {conv} convective faces exercised");
-    let sys = assemble_with(&ctx, &mlt(), &model, false).unwrap();
-    check_faces(&ctx, &model, &sys, 2.0);
-    // Inefficient convection (tiny α: U ≫ 1 in most faces) exercises the ∂∇/∂U terms.
-    let weak = Transport {
-        mlt_alpha: 1e-3,
-        ..mlt()
-    };
-    fd_check(&ctx, &weak, &model, 1e-5);
-    let sys = assemble_with(&ctx, &weak, &model, false).unwrap();
-    check_faces(&ctx, &model, &sys, 1e-3);
 }
 
 #[cfg(feature = "cr16")]
@@ -312,19 +319,10 @@ mod cr16 {
         };
         // Looser than the stand-in's 1e-5: the tables are C¹ only, so c_P and δ (first
         // derivatives of the tabulated fields) have kinks at cell edges.
-        let conv = fd_check(&ctx, &mlt(), &model, 1e-3);
+        // With U ≫ 1 the finite-difference partials of c_P and δ (`solver::MLT_FD_STEP`)
+        // enter the Jacobian.
+        let conv = check_efficient_and_weak(&ctx, &model, 1e-3);
         assert!(conv > 10);
-        let sys = assemble_with(&ctx, &mlt(), &model, false).unwrap();
-        check_faces(&ctx, &model, &sys, 2.0);
-        // Inefficient convection (U ≫ 1): the finite-difference partials of c_P and δ
-        // (`solver::MLT_FD_STEP`) enter the Jacobian.
-        let weak = Transport {
-            mlt_alpha: 1e-3,
-            ..mlt()
-        };
-        fd_check(&ctx, &weak, &model, 1e-3);
-        let sys = assemble_with(&ctx, &weak, &model, false).unwrap();
-        check_faces(&ctx, &model, &sys, 1e-3);
     }
 
     /// Keeps the history and the profile of the last accepted model.
