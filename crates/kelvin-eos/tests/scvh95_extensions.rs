@@ -100,24 +100,7 @@ fn check(lp: f64, lt: f64) -> Result<Option<f64>, TestCaseError> {
     ) else {
         return Ok(None);
     };
-    type Getter = fn(&EosState) -> kelvin_api::Dpt;
-    let fields: [(&str, Getter, f64); 4] = [
-        ("ln_rho", |s| s.ln_rho, 1.0),
-        ("s", |s| s.s, s.s.val),
-        ("u", |s| s.u, s.u.val),
-        ("grad_ad", |s| s.grad_ad, 1.0),
-    ];
-    for (name, f, scale) in fields {
-        let fd_p = (f(&pp).val - f(&pm).val) / (2.0 * H);
-        let fd_t = (f(&tp).val - f(&tm).val) / (2.0 * H);
-        let an = f(&s);
-        for (a, b, d) in [(an.d_ln_p, fd_p, "P"), (an.d_ln_t, fd_t, "T")] {
-            prop_assert!(
-                (a - b).abs() <= 2e-4 * a.abs() + 1e-4 * scale,
-                "{name} d/dln{d} at log P {lp}, log T {lt}: {a} vs FD {b}"
-            );
-        }
-    }
+    scvh95_support::check_fd_partials(&s, &pp, &pm, &tp, &tm, H, lp, lt)?;
     prop_assert!(s.cp > s.cv && s.cv > 0.0 && s.gamma1 > 1.0);
     prop_assert!((0.0..=1.0).contains(&s.frac_table));
     let grad_s = -s.s.d_ln_p / s.s.d_ln_t;

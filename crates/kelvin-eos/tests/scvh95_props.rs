@@ -2,7 +2,7 @@
 //! Property tests: analytic partials against central finite differences over the domain
 //! (tables, blend bands, ideal region), thermodynamic consistency and bounds.
 
-use kelvin_api::{Composition, Eos, EosState};
+use kelvin_api::{Composition, Eos};
 use kelvin_eos::{MetalTreatment, PptTreatment, Scvh95, Scvh95Options};
 use proptest::prelude::*;
 
@@ -20,16 +20,11 @@ fn eos() -> &'static Scvh95 {
 /// i.e. ~1e-6 relative with h = 1e-6 on 0.2-dex (0.46 in ln) cells; far smaller inside a cell.
 const H: f64 = 1e-6;
 
-/// |analytic − FD| ≤ 2e-4 |analytic| + floor: the floor is 1e-4 of the quantity's natural scale
-/// (1 for ln ρ and ∇_ad partials, s and u themselves for theirs), which covers FD round-off
-/// (ε·value/h ≈ 1e-10 value) with margin; values at cells straddled by the stencil are smooth
-/// only to C¹, which the relative term covers.
-fn close(an: f64, fd: f64, scale: f64) -> bool {
-    (an - fd).abs() <= 2e-4 * an.abs() + 1e-4 * scale
-}
-
-/// Picks one `Dpt` field of a state.
-type Getter = fn(&EosState) -> kelvin_api::Dpt;
+// The tolerance of the partials check (`scvh95_support::check_fd_partials`):
+// |analytic − FD| ≤ 2e-4 |analytic| + 1e-4 of the quantity's natural scale (1 for ln ρ and
+// ∇_ad partials, s and u themselves for theirs), which covers FD round-off (ε·value/h ≈ 1e-10
+// value) with margin; values at cells straddled by the stencil are smooth only to C¹, which
+// the relative term covers.
 
 fn check_partials(e: &Scvh95, c: &Composition, lp: f64, lt: f64) -> Result<bool, TestCaseError> {
     let (x, y) = (lp * LN_10, lt * LN_10);
@@ -50,27 +45,7 @@ fn check_partials(e: &Scvh95, c: &Composition, lp: f64, lt: f64) -> Result<bool,
     {
         return Ok(false);
     }
-    let fields: [(&str, Getter, f64); 4] = [
-        ("ln_rho", |s| s.ln_rho, 1.0),
-        ("s", |s| s.s, s.s.val),
-        ("u", |s| s.u, s.u.val),
-        ("grad_ad", |s| s.grad_ad, 1.0),
-    ];
-    for (name, f, scale) in fields {
-        let fd_p = (f(&pp).val - f(&pm).val) / (2.0 * H);
-        let fd_t = (f(&tp).val - f(&tm).val) / (2.0 * H);
-        let an = f(&s);
-        prop_assert!(
-            close(an.d_ln_p, fd_p, scale),
-            "{name} d/dlnP at log P {lp}, log T {lt}: {} vs FD {fd_p}",
-            an.d_ln_p
-        );
-        prop_assert!(
-            close(an.d_ln_t, fd_t, scale),
-            "{name} d/dlnT at log P {lp}, log T {lt}: {} vs FD {fd_t}",
-            an.d_ln_t
-        );
-    }
+    scvh95_support::check_fd_partials(&s, &pp, &pm, &tp, &tm, H, lp, lt)?;
     Ok(true)
 }
 
