@@ -237,6 +237,17 @@ impl MassLoss for PlanetEscape {
 /// ≤ 2e-8 against 0.1, for 8 % less time.
 pub const PHOTOSPHERE_STEP_LN_P: f64 = 0.25;
 
+/// The Guillot (2010) boundary parameters every kelvin run uses: the library defaults (τ_b,
+/// κ_v, Newton settings) with the engine's photosphere step and the given Bond albedo.
+/// Callers override τ_b or κ_v by struct update.
+pub fn atmosphere_params(bond_albedo: f64) -> kp::Guillot10Params {
+    kp::Guillot10Params {
+        bond_albedo,
+        photosphere_step_ln_p: PHOTOSPHERE_STEP_LN_P,
+        ..kp::Guillot10Params::default()
+    }
+}
+
 /// The shared tables of CR16's microphysics (SCvH95 EOS, MESA r7623 opacities), loaded
 /// once and shared by every run.
 #[derive(Clone)]
@@ -276,16 +287,13 @@ impl Cr16Tables {
         m_core_g: f64,
         core_luminosity: bool,
     ) -> Result<Physics, EngineError> {
-        let atm = kp::Guillot10::new(kp::Guillot10Params {
-            bond_albedo: spec.bond_albedo,
-            photosphere_step_ln_p: PHOTOSPHERE_STEP_LN_P,
-            ..kp::Guillot10Params::default()
-        })
-        .map_err(|e| PhysicsError::Boundary {
-            id: kp::Guillot10::ID,
-            l_erg_s: f64::NAN,
-            r_cm: f64::NAN,
-            source: Box::new(e),
+        let atm = kp::Guillot10::new(atmosphere_params(spec.bond_albedo)).map_err(|e| {
+            PhysicsError::Boundary {
+                id: kp::Guillot10::ID,
+                l_erg_s: f64::NAN,
+                r_cm: f64::NAN,
+                source: Box::new(e),
+            }
         })?;
         let kind = match spec.core_kind {
             CoreKind::Rocky => kp::CoreKind::Rocky,

@@ -1297,8 +1297,9 @@ const PREDICTOR_MAX_DT_RATIO: f64 = 2.0;
 /// `model`), scaled by the ratio of the time steps, added to the trial state (linear
 /// extrapolation in time of ln r, ln T, L and, without mass removal, ln P; with mass removal
 /// the pressures were already re-integrated from the boundary). Only where the remeshed
-/// trial has the zones of both models; Newton's converged result does not depend on it,
-/// only its iteration count.
+/// trial has as many zones as both models (zone k is then taken as the same zone; a remesh
+/// that split and merged equally many is not told apart). Newton's converged result does
+/// not depend on the guess, only its iteration count.
 fn predict(trial: &mut Model, model: &Model, before: &Model, dt_ratio: f64, mass_removed: bool) {
     let n = trial.n();
     if model.n() != n || before.n() != n || !(dt_ratio.is_finite() && dt_ratio > 0.0) {

@@ -369,9 +369,7 @@ pub fn build_run(cfg: &Config, tables: &SharedTables) -> Result<RunSetup, BuildE
     let atm = kp::Guillot10::new(kp::Guillot10Params {
         tau_boundary: cfg.atm.tau_boundary,
         kappa_v_cm2_g: cfg.atm.kappa_v_cm2_g,
-        bond_albedo: cfg.atm.bond_albedo,
-        photosphere_step_ln_p: kelvin_engine::adapters::PHOTOSPHERE_STEP_LN_P,
-        ..kp::Guillot10Params::default()
+        ..kelvin_engine::adapters::atmosphere_params(cfg.atm.bond_albedo)
     })
     .map_err(|e| BuildError::Planet(e.to_string()))?;
     let kind = match spec.core_kind {
