@@ -149,62 +149,6 @@ fn u_parameter_of_a_solar_like_convection_zone() {
     );
 }
 
-/// The analytic Jacobian against central differences (as tests/solver_standin.rs does for
-/// the adiabatic transport), entry by entry; returns the number of convective faces.
-fn fd_check(ctx: &Context<'_>, tr: &Transport, model: &Model, tol: f64) -> usize {
-    let sys = assemble_with(ctx, tr, model, true).unwrap();
-    let n = model.n();
-    let ls = ctx.l_scale;
-    let mut worst = 0.0_f64;
-    for kv in 0..n {
-        for iv in 0..4 {
-            let h = 1e-6;
-            let perturb = |sign: f64| -> Model {
-                let mut m = model.clone();
-                match iv {
-                    0 => m.ln_r[kv] += sign * h,
-                    1 => m.l[kv] += sign * h * ls,
-                    2 => m.ln_p[kv] += sign * h,
-                    _ => m.ln_t[kv] += sign * h,
-                }
-                m
-            };
-            let sp = assemble_with(ctx, tr, &perturb(1.0), false).unwrap();
-            let sm = assemble_with(ctx, tr, &perturb(-1.0), false).unwrap();
-            for kr in kv.saturating_sub(1)..(kv + 2).min(n) {
-                let flips = |k: usize| {
-                    k > 0
-                        && (sp.faces[k].convective != sys.faces[k].convective
-                            || sm.faces[k].convective != sys.faces[k].convective)
-                };
-                for ir in 0..4 {
-                    if ir == 3 && flips(kr) {
-                        continue;
-                    }
-                    let fd = (sp.f[kr][ir] - sm.f[kr][ir]) / (2.0 * h);
-                    let an = if kr == kv {
-                        sys.b[kr][ir][iv]
-                    } else if kr + 1 == kv {
-                        sys.c[kr][ir][iv]
-                    } else {
-                        sys.a[kr][ir][iv]
-                    };
-                    let scale = an.abs().max(fd.abs()).max(1e-3);
-                    let err = (an - fd).abs() / scale;
-                    worst = worst.max(err);
-                    assert!(
-                        err < tol,
-                        "block ({kr},{kv}) entry ({ir},{iv}): analytic {an:e} vs FD {fd:e}"
-                    );
-                }
-            }
-        }
-    }
-    let conv = sys.faces.iter().filter(|f| f.convective).count();
-    println!("FD Jacobian with MLT: worst relative error {worst:.2e}, {conv} convective faces");
-    conv
-}
-
 fn mlt() -> Transport {
     Transport {
         convection: Convection::Mlt,
@@ -247,14 +191,14 @@ fn check_faces(ctx: &Context<'_>, model: &Model, sys: &System, alpha: f64) {
 /// U ≫ 1 in most faces, which exercises the ∂∇/∂U terms); returns the convective faces of
 /// the first.
 fn check_efficient_and_weak(ctx: &Context<'_>, model: &Model, tol: f64) -> usize {
-    let conv = fd_check(ctx, &mlt(), model, tol);
+    let conv = common::fd_check(ctx, &mlt(), model, tol);
     let sys = assemble_with(ctx, &mlt(), model, false).unwrap();
     check_faces(ctx, model, &sys, 2.0);
     let weak = Transport {
         mlt_alpha: 1e-3,
         ..mlt()
     };
-    fd_check(ctx, &weak, model, tol);
+    common::fd_check(ctx, &weak, model, tol);
     let sys = assemble_with(ctx, &weak, model, false).unwrap();
     check_faces(ctx, model, &sys, 1e-3);
     conv

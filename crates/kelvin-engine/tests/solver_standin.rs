@@ -10,7 +10,8 @@ mod common;
 use common::setup_static;
 use kelvin_api::constants::{G_CGS, M_EARTH_CGS, YEAR_S};
 use kelvin_api::Composition;
-use kelvin_engine::solver::{assemble, Context, Mode};
+use kelvin_engine::mlt::Transport;
+use kelvin_engine::solver::{Context, Mode};
 use kelvin_engine::testing::standin_physics;
 use kelvin_engine::*;
 use std::f64::consts::PI;
@@ -64,60 +65,10 @@ fn static_model_satisfies_hydrostatic_equilibrium_and_the_virial_theorem() {
     assert!(rel.abs() < 1e-3, "virial mismatch {rel:e}");
 }
 
+/// The analytic Jacobian of the adiabatic (Schwarzschild) transport against central
+/// differences, every entry within 1e-5 relative.
 fn fd_check(ctx: &Context<'_>, model: &Model) {
-    let sys = assemble(ctx, model, true).unwrap();
-    let n = model.n();
-    let ls = ctx.l_scale;
-    let mut checked = 0;
-    let mut worst = 0.0_f64;
-    for kv in 0..n {
-        for iv in 0..4 {
-            let h = 1e-6;
-            let perturb = |sign: f64| -> Model {
-                let mut m = model.clone();
-                match iv {
-                    0 => m.ln_r[kv] += sign * h,
-                    1 => m.l[kv] += sign * h * ls,
-                    2 => m.ln_p[kv] += sign * h,
-                    _ => m.ln_t[kv] += sign * h,
-                }
-                m
-            };
-            let sp = assemble(ctx, &perturb(1.0), false).unwrap();
-            let sm = assemble(ctx, &perturb(-1.0), false).unwrap();
-            // Rows that depend on this variable: zones kv−1, kv, kv+1.
-            for kr in kv.saturating_sub(1)..(kv + 2).min(n) {
-                // Skip transport rows whose Schwarzschild branch flips under the perturbation.
-                let flips = |k: usize| {
-                    k > 0
-                        && (sp.faces[k].convective != sys.faces[k].convective
-                            || sm.faces[k].convective != sys.faces[k].convective)
-                };
-                for ir in 0..4 {
-                    if ir == 3 && flips(kr) {
-                        continue;
-                    }
-                    let fd = (sp.f[kr][ir] - sm.f[kr][ir]) / (2.0 * h);
-                    let an = if kr == kv {
-                        sys.b[kr][ir][iv]
-                    } else if kr + 1 == kv {
-                        sys.c[kr][ir][iv]
-                    } else {
-                        sys.a[kr][ir][iv]
-                    };
-                    let scale = an.abs().max(fd.abs()).max(1e-3);
-                    let err = (an - fd).abs() / scale;
-                    worst = worst.max(err);
-                    assert!(
-                        err < 1e-5,
-                        "block ({kr},{kv}) entry ({ir},{iv}): analytic {an:e} vs FD {fd:e}"
-                    );
-                    checked += 1;
-                }
-            }
-        }
-    }
-    println!("FD Jacobian: {checked} entries, worst relative error {worst:.2e}");
+    common::fd_check(ctx, &Transport::default(), model, 1e-5);
 }
 
 #[test]

@@ -4,7 +4,8 @@
 use kelvin_api::constants::{AU_CGS, M_EARTH_CGS, YEAR_S};
 use kelvin_api::Composition;
 use kelvin_engine::initial::{static_model_at_entropy, Setup, StaticModel};
-use kelvin_engine::solver::{Context, Mode};
+use kelvin_engine::mlt::Transport;
+use kelvin_engine::solver::{assemble_with, Context, Mode};
 use kelvin_engine::*;
 
 /// A static 4.9 M⊕ core + 0.1 M⊕ envelope at 0.1 AU at base entropy `s_kb`.
@@ -68,4 +69,62 @@ pub fn evolve_context<'a>(
         },
         boundary_guess: None,
     }
+}
+
+/// The analytic Jacobian with transport `tr` against central differences (step 1e-6 in each
+/// unknown), entry by entry, every relative error below `tol`; transport rows whose
+/// Schwarzschild branch flips under the perturbation are skipped. Returns the number of
+/// convective faces.
+pub fn fd_check(ctx: &Context<'_>, tr: &Transport, model: &Model, tol: f64) -> usize {
+    let sys = assemble_with(ctx, tr, model, true).unwrap();
+    let n = model.n();
+    let ls = ctx.l_scale;
+    let mut worst = 0.0_f64;
+    for kv in 0..n {
+        for iv in 0..4 {
+            let h = 1e-6;
+            let perturb = |sign: f64| -> Model {
+                let mut m = model.clone();
+                match iv {
+                    0 => m.ln_r[kv] += sign * h,
+                    1 => m.l[kv] += sign * h * ls,
+                    2 => m.ln_p[kv] += sign * h,
+                    _ => m.ln_t[kv] += sign * h,
+                }
+                m
+            };
+            let sp = assemble_with(ctx, tr, &perturb(1.0), false).unwrap();
+            let sm = assemble_with(ctx, tr, &perturb(-1.0), false).unwrap();
+            for kr in kv.saturating_sub(1)..(kv + 2).min(n) {
+                let flips = |k: usize| {
+                    k > 0
+                        && (sp.faces[k].convective != sys.faces[k].convective
+                            || sm.faces[k].convective != sys.faces[k].convective)
+                };
+                for ir in 0..4 {
+                    if ir == 3 && flips(kr) {
+                        continue;
+                    }
+                    let fd = (sp.f[kr][ir] - sm.f[kr][ir]) / (2.0 * h);
+                    let an = if kr == kv {
+                        sys.b[kr][ir][iv]
+                    } else if kr + 1 == kv {
+                        sys.c[kr][ir][iv]
+                    } else {
+                        sys.a[kr][ir][iv]
+                    };
+                    let scale = an.abs().max(fd.abs()).max(1e-3);
+                    let err = (an - fd).abs() / scale;
+                    worst = worst.max(err);
+                    assert!(
+                        err < tol,
+                        "block ({kr},{kv}) entry ({ir},{iv}): analytic {an:e} vs FD {fd:e}"
+                    );
+                }
+            }
+        }
+    }
+    let conv = sys.faces.iter().filter(|f| f.convective).count();
+    println!("FD Jacobian: worst relative error {worst:.2e}, {conv} convective faces");
+    conv
 }
