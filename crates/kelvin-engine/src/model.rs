@@ -5,9 +5,10 @@
 //! zone n−1 is the core surface r = R_core, L = L_core.
 
 use kelvin_api::constants::G_CGS;
+use serde::{Deserialize, Serialize};
 
 /// The structure of the envelope at one instant.
-#[derive(Debug, Clone, PartialEq)]
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
 pub struct Model {
     /// Core mass [g].
     pub m_core_g: f64,

@@ -32,7 +32,7 @@ pub struct BoundaryInput {
 
 /// Pressure and temperature at the base of the atmosphere (the top of zone 1), with the
 /// partials the first block row of the Jacobian needs, and the derived radii.
-#[derive(Debug, Clone, Copy, PartialEq, Default)]
+#[derive(Debug, Clone, Copy, PartialEq, Default, serde::Serialize, serde::Deserialize)]
 pub struct Boundary {
     /// ln P_b [dyn cm⁻²].
     pub ln_p: f64,

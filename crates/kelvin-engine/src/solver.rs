@@ -25,13 +25,14 @@ use crate::model::Model;
 use crate::physics::{Boundary, BoundaryInput, Physics};
 use kelvin_api::constants::{A_RAD_CGS, C_LIGHT_CGS, G_CGS, K_BOLTZMANN_CGS, M_U_CGS};
 use kelvin_api::Composition;
+use serde::{Deserialize, Serialize};
 use std::f64::consts::PI;
 
 /// Specific entropy unit k_B / m_u [erg g⁻¹ K⁻¹]: s_kb = s · m_u / k_B.
 pub const S_UNIT: f64 = K_BOLTZMANN_CGS / M_U_CGS;
 
 /// Thermodynamic and opacity state of one zone with partials in (ln P, ln T).
-#[derive(Debug, Clone, Copy, Default, PartialEq)]
+#[derive(Debug, Clone, Copy, Default, PartialEq, Serialize, Deserialize)]
 pub struct ZoneState {
     /// ln ρ.
     pub ln_rho: f64,
@@ -159,7 +160,7 @@ pub struct Context<'a> {
 }
 
 /// Per-face transport information (face k = top of zone k; face 0 = boundary).
-#[derive(Debug, Clone, Copy, Default, PartialEq)]
+#[derive(Debug, Clone, Copy, Default, PartialEq, Serialize, Deserialize)]
 pub struct FaceTransport {
     /// ∇_rad at the face.
     pub grad_rad: f64,
@@ -177,14 +178,23 @@ pub struct FaceTransport {
 }
 
 /// Residuals and Jacobian blocks of the whole system at one state.
+///
+/// Serialised (for [`crate::Checkpoint`]) without the residuals, the Jacobian and the
+/// energy floor (`f`, `a`, `b`, `c`, `e_floor`), which every assembly recomputes: a
+/// deserialised system has them empty.
+#[derive(Debug, Clone, Serialize, Deserialize)]
 pub struct System {
     /// Residuals per zone.
+    #[serde(skip)]
     pub f: Vec<[f64; 4]>,
     /// ∂F_k / ∂x_{k−1}.
+    #[serde(skip)]
     pub a: Vec<Block>,
     /// ∂F_k / ∂x_k.
+    #[serde(skip)]
     pub b: Vec<Block>,
     /// ∂F_k / ∂x_{k+1}.
+    #[serde(skip)]
     pub c: Vec<Block>,
     /// Zone states.
     pub zones: Vec<ZoneState>,
@@ -199,6 +209,7 @@ pub struct System {
     /// |∂s/∂ln P| |ln P|)/Δt [+ c_v M_core T |ln T|/Δt at the base]) / L_s. At small Δt the
     /// backward-Euler energy row is a small difference of terms ∝ 1/Δt, and no iterate can
     /// bring it below this; Newton's convergence test discounts it (empty in static modes).
+    #[serde(skip)]
     pub e_floor: Vec<f64>,
 }
 
