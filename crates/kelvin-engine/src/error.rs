@@ -134,4 +134,36 @@ pub enum EngineError {
         /// What failed, with the numbers.
         reason: String,
     },
+    /// A checkpoint could not be read or does not belong to the run it is resumed with.
+    #[error(transparent)]
+    Checkpoint(#[from] CheckpointError),
+}
+
+/// Why a [`crate::Checkpoint`] cannot be read or resumed.
+#[derive(Debug, Clone, Error, PartialEq)]
+#[non_exhaustive]
+pub enum CheckpointError {
+    /// The bytes do not start with the checkpoint header.
+    #[error("not a kelvin checkpoint (header missing)")]
+    NotACheckpoint,
+    /// Written in a format version this build does not read.
+    #[error("checkpoint format version {found}; this build reads version {supported}")]
+    UnsupportedVersion {
+        /// Version in the bytes.
+        found: u32,
+        /// Version this build reads and writes.
+        supported: u32,
+    },
+    /// Truncated, damaged (checksum mismatch) or inconsistent contents.
+    #[error("corrupt checkpoint: {reason}")]
+    Corrupt {
+        /// What is wrong.
+        reason: String,
+    },
+    /// The checkpoint was written by a run with other inputs than the resumed one.
+    #[error("checkpoint belongs to another run: its {what} differ")]
+    Mismatch {
+        /// Which input differs (`planet`, `controls` or `physics`).
+        what: &'static str,
+    },
 }

@@ -1,5 +1,6 @@
 //! The evolution loop: initial model, backward-Euler steps with retries, mass loss, stops.
 
+use crate::checkpoint::Checkpoint;
 use crate::controls::Controls;
 use crate::error::{EngineError, InputError, PhysicsError};
 use crate::initial::{self, Setup, StaticFailure, StaticModel};
@@ -131,6 +132,8 @@ pub trait Observer {
     }
     /// Called with a profile when one is due.
     fn on_profile(&mut self, _row: &HistoryRow, _profile: &Profile) {}
+    /// Called with a checkpoint of the run (see [`evolve_with_checkpoints`]).
+    fn on_checkpoint(&mut self, _checkpoint: &Checkpoint) {}
 }
 
 /// An observer that ignores everything.
@@ -365,10 +368,10 @@ fn make_profile(model: &Model, sys: &System, number: usize, age_yr: f64) -> Prof
 }
 
 /// Per-run fixed quantities.
-struct Run<'a> {
-    phys: &'a Physics,
-    spec: &'a PlanetSpec,
-    controls: &'a Controls,
+pub(crate) struct Run<'a> {
+    pub(crate) phys: &'a Physics,
+    pub(crate) spec: &'a PlanetSpec,
+    pub(crate) controls: &'a Controls,
     orbit: Orbit,
     cv_mcore: f64,
     max_age_s: f64,
@@ -609,83 +612,47 @@ fn secant_on_entropy(
 /// loss, as an unbound envelope) is restarted from a colder static envelope (up to four
 /// times, 1 k_B/baryon colder each); the observer then sees only the kept attempt, and the
 /// summary's `initial_entropy_kb` is that attempt's.
+///
+/// The same as [`evolve_with_checkpoints`] with `every_steps = 0`.
 pub fn evolve(
     spec: &PlanetSpec,
     phys: &Physics,
     controls: &Controls,
     observer: &mut dyn Observer,
 ) -> Result<RunSummary, EngineError> {
+    evolve_with_checkpoints(spec, phys, controls, observer, 0)
+}
+
+/// [`evolve`], handing the observer a [`Checkpoint`] ([`Observer::on_checkpoint`]) after
+/// every `every_steps` accepted steps of an attempt (0 = never) and once at the end of the
+/// run (marked complete, with the summary's stop reason). [`resume`] continues a run from
+/// any of them exactly. No checkpoint is made when no initial model exists.
+///
+/// With cooler restarts, checkpoints of an attempt that later fails are handed on too (a
+/// run resumed from one restarts as this one did).
+pub fn evolve_with_checkpoints(
+    spec: &PlanetSpec,
+    phys: &Physics,
+    controls: &Controls,
+    observer: &mut dyn Observer,
+    every_steps: usize,
+) -> Result<RunSummary, EngineError> {
     let t0 = Instant::now();
-    controls.validate()?;
-    let planet = spec.resolve()?;
-    let m_p = planet.m_core_g + planet.m_env_g;
-    let r_core = phys.core.radius_cm(planet.m_core_g)?;
-    if !(r_core.is_finite() && r_core > 0.0) {
-        return Err(PhysicsError::BadValue {
-            component: phys.core.id(),
-            what: "core radius",
-            value: r_core,
-        }
-        .into());
-    }
-    let cv = phys.core.heat_capacity_erg_g_k();
-    if !(cv.is_finite() && cv >= 0.0) {
-        return Err(PhysicsError::BadValue {
-            component: phys.core.id(),
-            what: "core heat capacity",
-            value: cv,
-        }
-        .into());
-    }
-    let orbit = resolve_orbit(&planet, phys, m_p)?;
-    let run = Run {
-        phys,
-        spec,
-        controls,
-        orbit,
-        cv_mcore: cv * planet.m_core_g,
-        max_age_s: planet.max_age_s,
-    };
-    let comp = spec.composition;
-    let f_bol0 = f_bol(phys, &orbit, 0.0)?;
-    // Radius cap of a bound initial model: a fraction of min(Hill, Bondi at T_eq).
-    let t_eq = (f_bol0 * (1.0 - spec.bond_albedo) / (4.0 * SIGMA_SB_CGS)).powf(0.25);
-    let r_bondi = bondi_radius_cm(m_p, t_eq);
-    let r_max_other_cm = (controls.initial_max_bondi_fraction * r_bondi)
-        .min(controls.initial_max_core_radii * r_core);
-    let r_max_cm = (controls.initial_max_hill_fraction * orbit.r_hill_cm).min(r_max_other_cm);
-    let roche_fraction = initial::roche_lobe_hill_fraction(m_p / phys.host.mass_g());
-    let r_max_roche_cm = (roche_fraction * orbit.r_hill_cm).min(r_max_other_cm);
-    let domain_log = std::cell::RefCell::new(None);
-    let set = Setup {
-        r_max_cm,
-        phys,
-        comp: &comp,
-        m_core_g: planet.m_core_g,
-        r_core_cm: r_core,
-        m_env_g: planet.m_env_g,
-        f_bol: f_bol0,
-        albedo: spec.bond_albedo,
-        r_hill_cm: orbit.r_hill_cm,
-        controls,
-        domain_log: Some(&domain_log),
-    };
-    // The largest τ = 2/3 radius the evolution accepts as bound (its unbound stops).
-    let r_max_evolution_cm = (controls.unbound_hill_fraction * orbit.r_hill_cm)
-        .min(controls.unbound_bondi_fraction * r_bondi);
+    let prep = Prepared::new(spec, phys, controls)?;
+    let set = prep.setup();
     let Some((s0_kb, sm)) = build_initial(
         &set,
         spec.initial,
-        m_p / M_EARTH_CGS,
-        roche_fraction,
-        r_max_roche_cm,
-        r_max_evolution_cm,
+        prep.m_p / M_EARTH_CGS,
+        prep.roche_fraction,
+        prep.r_max_roche_cm,
+        prep.r_max_evolution_cm,
     )?
     else {
         // A search whose trial envelopes (at the planet's own irradiation) left the
         // microphysics tables has not shown that no bound envelope exists: whether one
         // exists is undetermined with these tables; say which table stopped it.
-        let stop = match domain_log.borrow_mut().take() {
+        let stop = match prep.domain_log.borrow_mut().take() {
             Some(detail) => StopReason::OutsideMicrophysicsDomain {
                 age_yr: 0.0,
                 detail: format!("no initial model found; {detail}"),
@@ -707,54 +674,276 @@ pub fn evolve(
             final_model: None,
         });
     };
-    // Cooler restarts (default initial state, no mass loss): the hottest bound envelope is
-    // only CR16's choice of a start (§2.1), and radii at late ages forget the initial
-    // entropy. A start that the evolution cannot follow — very thin envelopes blown up by
-    // the heat of the core within years, ending as a numerical failure or an unbound
-    // envelope — is replaced by the static envelope `COOLER_RESTART_STEP_KB` colder, up to
-    // `COOLER_RESTARTS` times. With mass loss the unbound stop is physics (boil-off) and is
-    // kept; only a numerical failure is restarted (thin envelopes at low irradiation, where
-    // mass loss is negligible, blown up by the core's heat within years of the hot start).
-    let with_mass_loss = spec.mass_loss && phys.escape.is_some();
-    let restart_cooler = matches!(spec.initial, InitialState::Default);
-    if !restart_cooler {
-        return evolve_from(&run, sm, s0_kb, observer, t0);
+    run_attempts(
+        &prep,
+        AttemptId {
+            restarts: 0,
+            s_kb: s0_kb,
+        },
+        Start::Fresh(Box::new(sm)),
+        Vec::new(),
+        observer,
+        every_steps,
+        t0,
+    )
+}
+
+/// Continues the run saved in `checkpoint` (see [`evolve_with_checkpoints`]) to its end and
+/// returns its summary; `spec`, `phys` and `controls` must be those of the saved run.
+///
+/// The observer first receives the saved history (rows and profiles) and then the rest, so
+/// it sees what an uninterrupted run shows it, bit for bit; so are the summary's numbers
+/// (all but `wall_time_s`, which adds the time before the checkpoint to this call's). With
+/// cooler restarts the saved events are held with the attempt's new ones until the attempt
+/// is kept, and a failing attempt restarts as in an uninterrupted run. A complete checkpoint
+/// is replayed and its summary returned. Checkpoints continue every `every_steps` steps
+/// (0 = none), counted as in the uninterrupted run, and at the end.
+///
+/// Errors: [`crate::CheckpointError::Mismatch`] if the inputs differ from the saved run's,
+/// and those of [`evolve`].
+pub fn resume(
+    spec: &PlanetSpec,
+    phys: &Physics,
+    controls: &Controls,
+    checkpoint: &Checkpoint,
+    observer: &mut dyn Observer,
+    every_steps: usize,
+) -> Result<RunSummary, EngineError> {
+    let t0 = Instant::now();
+    let t0 = std::time::Duration::try_from_secs_f64(checkpoint.wall_time_s)
+        .ok()
+        .and_then(|d| t0.checked_sub(d))
+        .unwrap_or(t0);
+    checkpoint.check_inputs(spec, phys, controls)?;
+    let prep = Prepared::new(spec, phys, controls)?;
+    if let Some(stop) = checkpoint.stop() {
+        replay(&checkpoint.events, observer);
+        if every_steps > 0 {
+            observer.on_checkpoint(checkpoint);
+        }
+        return Ok(checkpoint.state.clone().into_summary(
+            stop,
+            checkpoint.start_entropy_kb,
+            checkpoint.wall_time_s,
+        ));
     }
-    let s_floor = controls
-        .initial_s_min_kb
-        .min(cr16_s_max_kb(m_p / M_EARTH_CGS) - 0.5);
-    let mut s_kb = s0_kb;
-    let mut sm = sm;
-    let mut restarts = 0usize;
-    loop {
-        let mut buffer = BufferedObserver::new(&*observer);
-        let summary = evolve_from(&run, sm, s_kb, &mut buffer, t0)?;
-        let failed = match summary.stop {
-            StopReason::NumericalFailure { .. } => true,
-            StopReason::EnvelopeUnbound { .. } => !with_mass_loss,
-            _ => false,
-        };
-        let next = if failed && restarts < COOLER_RESTARTS {
-            next_cooler_start(&set, s_kb, s_floor, r_max_evolution_cm)
-        } else {
-            None
-        };
-        match next {
-            Some((s_next, sm_next)) => {
-                restarts += 1;
-                s_kb = s_next;
-                sm = sm_next;
+    run_attempts(
+        &prep,
+        AttemptId {
+            restarts: checkpoint.restarts,
+            s_kb: checkpoint.start_entropy_kb,
+        },
+        Start::Resumed(Box::new(checkpoint.state.clone())),
+        checkpoint.events.clone(),
+        observer,
+        every_steps,
+        t0,
+    )
+}
+
+/// What [`evolve_with_checkpoints`] and [`resume`] derive from the inputs alone: the run's
+/// fixed quantities and the set-up of (cooler-restart) initial models.
+struct Prepared<'a> {
+    run: Run<'a>,
+    comp: kelvin_api::Composition,
+    m_core_g: f64,
+    m_env_g: f64,
+    m_p: f64,
+    r_core: f64,
+    f_bol0: f64,
+    r_max_cm: f64,
+    roche_fraction: f64,
+    r_max_roche_cm: f64,
+    r_max_evolution_cm: f64,
+    s_floor: f64,
+    domain_log: std::cell::RefCell<Option<String>>,
+}
+
+impl<'a> Prepared<'a> {
+    fn new(
+        spec: &'a PlanetSpec,
+        phys: &'a Physics,
+        controls: &'a Controls,
+    ) -> Result<Self, EngineError> {
+        controls.validate()?;
+        let planet = spec.resolve()?;
+        let m_p = planet.m_core_g + planet.m_env_g;
+        let r_core = phys.core.radius_cm(planet.m_core_g)?;
+        if !(r_core.is_finite() && r_core > 0.0) {
+            return Err(PhysicsError::BadValue {
+                component: phys.core.id(),
+                what: "core radius",
+                value: r_core,
             }
-            None => {
-                replay(buffer.events, observer);
-                return Ok(summary);
+            .into());
+        }
+        let cv = phys.core.heat_capacity_erg_g_k();
+        if !(cv.is_finite() && cv >= 0.0) {
+            return Err(PhysicsError::BadValue {
+                component: phys.core.id(),
+                what: "core heat capacity",
+                value: cv,
             }
+            .into());
+        }
+        let orbit = resolve_orbit(&planet, phys, m_p)?;
+        let run = Run {
+            phys,
+            spec,
+            controls,
+            orbit,
+            cv_mcore: cv * planet.m_core_g,
+            max_age_s: planet.max_age_s,
+        };
+        let f_bol0 = f_bol(phys, &orbit, 0.0)?;
+        // Radius cap of a bound initial model: a fraction of min(Hill, Bondi at T_eq).
+        let t_eq = (f_bol0 * (1.0 - spec.bond_albedo) / (4.0 * SIGMA_SB_CGS)).powf(0.25);
+        let r_bondi = bondi_radius_cm(m_p, t_eq);
+        let r_max_other_cm = (controls.initial_max_bondi_fraction * r_bondi)
+            .min(controls.initial_max_core_radii * r_core);
+        let r_max_cm = (controls.initial_max_hill_fraction * orbit.r_hill_cm).min(r_max_other_cm);
+        let roche_fraction = initial::roche_lobe_hill_fraction(m_p / phys.host.mass_g());
+        let r_max_roche_cm = (roche_fraction * orbit.r_hill_cm).min(r_max_other_cm);
+        // The largest τ = 2/3 radius the evolution accepts as bound (its unbound stops).
+        let r_max_evolution_cm = (controls.unbound_hill_fraction * orbit.r_hill_cm)
+            .min(controls.unbound_bondi_fraction * r_bondi);
+        let s_floor = controls
+            .initial_s_min_kb
+            .min(cr16_s_max_kb(m_p / M_EARTH_CGS) - 0.5);
+        Ok(Self {
+            run,
+            comp: spec.composition,
+            m_core_g: planet.m_core_g,
+            m_env_g: planet.m_env_g,
+            m_p,
+            r_core,
+            f_bol0,
+            r_max_cm,
+            roche_fraction,
+            r_max_roche_cm,
+            r_max_evolution_cm,
+            s_floor,
+            domain_log: std::cell::RefCell::new(None),
+        })
+    }
+
+    fn setup(&self) -> Setup<'_> {
+        Setup {
+            r_max_cm: self.r_max_cm,
+            phys: self.run.phys,
+            comp: &self.comp,
+            m_core_g: self.m_core_g,
+            r_core_cm: self.r_core,
+            m_env_g: self.m_env_g,
+            f_bol: self.f_bol0,
+            albedo: self.run.spec.bond_albedo,
+            r_hill_cm: self.run.orbit.r_hill_cm,
+            controls: self.run.controls,
+            domain_log: Some(&self.domain_log),
         }
     }
 }
 
+/// Which attempt of the cooler-restart loop runs: restarts before it and its start entropy.
+#[derive(Debug, Clone, Copy)]
+pub(crate) struct AttemptId {
+    pub(crate) restarts: usize,
+    pub(crate) s_kb: f64,
+}
+
+/// Where an attempt starts.
+enum Start {
+    /// From a static model (its row is the attempt's model 0).
+    Fresh(Box<StaticModel>),
+    /// From a saved loop state.
+    Resumed(Box<LoopState>),
+}
+
+/// Runs attempts from `start` until one is kept. `events` are those the running attempt has
+/// already produced (a resumed one).
+///
+/// Cooler restarts (default initial state): the hottest bound envelope is only CR16's choice
+/// of a start (§2.1), and radii at late ages forget the initial entropy. A start that the
+/// evolution cannot follow — very thin envelopes blown up by the heat of the core within
+/// years, ending as a numerical failure or an unbound envelope — is replaced by the static
+/// envelope `COOLER_RESTART_STEP_KB` colder, up to `COOLER_RESTARTS` times. With mass loss
+/// the unbound stop is physics (boil-off) and is kept; only a numerical failure is restarted
+/// (thin envelopes at low irradiation, where mass loss is negligible, blown up by the core's
+/// heat within years of the hot start).
+#[allow(clippy::too_many_arguments)]
+fn run_attempts(
+    prep: &Prepared<'_>,
+    mut attempt: AttemptId,
+    mut start: Start,
+    mut events: Vec<Event>,
+    observer: &mut dyn Observer,
+    every_steps: usize,
+    t0: Instant,
+) -> Result<RunSummary, EngineError> {
+    let run = &prep.run;
+    let with_mass_loss = run.spec.mass_loss && run.phys.escape.is_some();
+    let restart_cooler = matches!(run.spec.initial, InitialState::Default);
+    if !restart_cooler {
+        replay(&events, observer);
+        if every_steps == 0 {
+            events = Vec::new();
+        }
+    }
+    loop {
+        let mut tape = Tape {
+            inner: &mut *observer,
+            hold: restart_cooler,
+            record: every_steps > 0,
+            events: std::mem::take(&mut events),
+        };
+        let plan = Plan {
+            every_steps,
+            attempt,
+        };
+        let (summary, final_state) = evolve_from(run, start, &mut tape, &plan, t0)?;
+        if restart_cooler {
+            let failed = match summary.stop {
+                StopReason::NumericalFailure { .. } => true,
+                StopReason::EnvelopeUnbound { .. } => !with_mass_loss,
+                _ => false,
+            };
+            let next = if failed && attempt.restarts < COOLER_RESTARTS {
+                next_cooler_start(
+                    &prep.setup(),
+                    attempt.s_kb,
+                    prep.s_floor,
+                    prep.r_max_evolution_cm,
+                )
+            } else {
+                None
+            };
+            if let Some((s_next, sm_next)) = next {
+                attempt = AttemptId {
+                    restarts: attempt.restarts + 1,
+                    s_kb: s_next,
+                };
+                start = Start::Fresh(Box::new(sm_next));
+                continue;
+            }
+            replay(&tape.events, tape.inner);
+        }
+        if let Some(state) = final_state {
+            let ck = Checkpoint::new(
+                run,
+                &plan,
+                state,
+                tape.events,
+                summary.wall_time_s,
+                Some(&summary.stop),
+            );
+            tape.inner.on_checkpoint(&ck);
+        }
+        return Ok(summary);
+    }
+}
+
 /// Largest number of cooler restarts of a default-start run (see [`evolve`]).
-const COOLER_RESTARTS: usize = 4;
+pub(crate) const COOLER_RESTARTS: usize = 4;
 /// Entropy decrement of one cooler restart [k_B/baryon].
 const COOLER_RESTART_STEP_KB: f64 = 1.0;
 /// Entropy step of the coldest-static-envelope scan of the initial model [k_B/baryon].
@@ -781,77 +970,131 @@ fn next_cooler_start(
 }
 
 /// What an [`Observer`] was told during one attempt of a run.
-enum Event {
+#[derive(Debug, Clone, Serialize, Deserialize)]
+pub(crate) enum Event {
     Step(HistoryRow),
     Profile(HistoryRow, Box<Profile>),
 }
 
-/// Holds the events of one attempt of a run, so that only the attempt that is kept is
-/// passed on (a cooler restart discards the events of the failed attempt).
-struct BufferedObserver<'a> {
-    inner: &'a dyn Observer,
+/// Passes the caller's observer on: holds the events of an attempt that may still be
+/// discarded by a cooler restart (`hold`), or keeps a copy of those passed on for
+/// checkpoints (`record`).
+struct Tape<'a> {
+    inner: &'a mut dyn Observer,
+    hold: bool,
+    record: bool,
     events: Vec<Event>,
 }
 
-impl<'a> BufferedObserver<'a> {
-    fn new(inner: &'a dyn Observer) -> Self {
-        Self {
-            inner,
-            events: Vec::new(),
-        }
-    }
-}
-
 /// Passes held events on, in their order.
-fn replay(events: Vec<Event>, target: &mut dyn Observer) {
+fn replay(events: &[Event], target: &mut dyn Observer) {
     for e in events {
         match e {
-            Event::Step(row) => target.on_step(&row),
-            Event::Profile(row, p) => target.on_profile(&row, &p),
+            Event::Step(row) => target.on_step(row),
+            Event::Profile(row, p) => target.on_profile(row, p),
         }
     }
 }
 
-impl Observer for BufferedObserver<'_> {
+impl Observer for Tape<'_> {
     fn on_step(&mut self, row: &HistoryRow) {
-        self.events.push(Event::Step(row.clone()));
+        if self.hold || self.record {
+            self.events.push(Event::Step(row.clone()));
+        }
+        if !self.hold {
+            self.inner.on_step(row);
+        }
     }
     fn wants_profile(&self, row: &HistoryRow) -> bool {
         self.inner.wants_profile(row)
     }
     fn on_profile(&mut self, row: &HistoryRow, profile: &Profile) {
-        self.events
-            .push(Event::Profile(row.clone(), Box::new(profile.clone())));
+        if self.hold || self.record {
+            self.events
+                .push(Event::Profile(row.clone(), Box::new(profile.clone())));
+        }
+        if !self.hold {
+            self.inner.on_profile(row, profile);
+        }
+    }
+    fn on_checkpoint(&mut self, checkpoint: &Checkpoint) {
+        self.inner.on_checkpoint(checkpoint);
     }
 }
 
-#[allow(clippy::too_many_lines)]
-fn evolve_from(
+/// How checkpoints are taken in one attempt.
+pub(crate) struct Plan {
+    /// Accepted steps between checkpoints (0 = none).
+    pub(crate) every_steps: usize,
+    /// The attempt running.
+    pub(crate) attempt: AttemptId,
+}
+
+/// What the evolution loop carries from one accepted step to the next.
+#[derive(Debug, Clone, Serialize, Deserialize)]
+pub(crate) struct LoopState {
+    pub(crate) model: Model,
+    pub(crate) sys: System,
+    /// Zone entropies of `model` (s⁰ of the next step).
+    pub(crate) s_prev: Vec<f64>,
+    /// The model before the last accepted step and that step's Δt (see [`predict`]).
+    pub(crate) previous: Option<(Model, f64)>,
+    /// Δt of the next attempt before its limits [s].
+    pub(crate) dt: f64,
+    pub(crate) steps: usize,
+    pub(crate) total_retries: usize,
+    pub(crate) total_iters: usize,
+    pub(crate) mass_lost: f64,
+    /// Energy of the initial model, ∫(L_int − L_radio) dt and ∫|L_int| dt [erg].
+    pub(crate) e0: f64,
+    pub(crate) e_out: f64,
+    pub(crate) e_scale: f64,
+    pub(crate) last_row: HistoryRow,
+    /// Ṁ of the previous step and the age it was evaluated at (see `extrapolated_rate`).
+    pub(crate) prev_rate: Option<(f64, f64)>,
+    /// The slope of Ṁ over the step before (see `trend_slope`).
+    pub(crate) prev_slope: f64,
+    /// The last microphysics-domain failure of any attempt: (accepted steps then, text).
+    pub(crate) last_domain_failure: Option<(usize, String)>,
+}
+
+impl LoopState {
+    pub(crate) fn into_summary(
+        self,
+        stop: StopReason,
+        initial_entropy_kb: f64,
+        wall_time_s: f64,
+    ) -> RunSummary {
+        let mut final_row = self.last_row;
+        final_row.mass_lost_g = self.mass_lost;
+        RunSummary {
+            stop,
+            steps: self.steps,
+            retries: self.total_retries,
+            newton_iterations: self.total_iters,
+            mass_lost_g: self.mass_lost,
+            initial_entropy_kb,
+            final_row: Some(final_row),
+            wall_time_s,
+            final_model: Some(self.model),
+        }
+    }
+}
+
+/// The initial state of the loop at a static model; emits its row (model 0).
+fn initial_state(
     run: &Run<'_>,
     sm: StaticModel,
-    s0_kb: f64,
     observer: &mut dyn Observer,
-    t0: Instant,
-) -> Result<RunSummary, EngineError> {
+) -> Result<LoopState, EngineError> {
     let phys = run.phys;
     let c = run.controls;
-    let comp = run.spec.composition;
-    let mut model = sm.model;
+    let model = sm.model;
     let mut sys = sm.system;
-    let mut s_prev: Vec<f64> = sys.zones.iter().map(|z| z.s).collect();
-    let mut total_iters = sm.iterations;
-    let mut total_retries = 0usize;
-    let mut steps = 0usize;
-    let mut mass_lost = 0.0_f64;
-    let mut dt = c.dt_initial_yr * YEAR_S;
-    // The model before the last accepted step and that step's Δt: the Newton start of the
-    // next step is extrapolated from them (see [`predict`]).
-    let mut previous: Option<(Model, f64)> = None;
+    let s_prev: Vec<f64> = sys.zones.iter().map(|z| z.s).collect();
     let l_radio0 = phys.core.l_radio_erg_s(model.m_core_g, 0.0)?;
     let e0 = total_energy(&model, &sys, run.cv_mcore);
-    let mut e_out = 0.0_f64; // ∫(L_int − L_radio) dt
-    let mut e_scale = 0.0_f64; // ∫|L_int| dt
-    let mut stats = StepStats {
+    let stats = StepStats {
         mdot: EscapeRate {
             mdot_g_s: 0.0,
             regime: EscapeRegime::None,
@@ -863,25 +1106,93 @@ fn evolve_from(
         retries: 0,
     };
     sys.l_core = l_radio0;
+    let row0 = make_row(run, &model, &sys, 0, 0.0, &stats, 0.0, e0, 0.0);
+    emit(observer, c, &row0, &model, &sys);
+    Ok(LoopState {
+        model,
+        sys,
+        s_prev,
+        previous: None,
+        dt: c.dt_initial_yr * YEAR_S,
+        steps: 0,
+        total_retries: 0,
+        total_iters: sm.iterations,
+        mass_lost: 0.0,
+        e0,
+        e_out: 0.0,
+        e_scale: 0.0,
+        last_row: row0,
+        prev_rate: None,
+        prev_slope: 0.0,
+        last_domain_failure: None,
+    })
+}
+
+/// One attempt: the loop from `start` to a stop. Returns the summary and, with checkpoints
+/// on, the final loop state.
+#[allow(clippy::too_many_lines)]
+fn evolve_from(
+    run: &Run<'_>,
+    start: Start,
+    tape: &mut Tape<'_>,
+    plan: &Plan,
+    t0: Instant,
+) -> Result<(RunSummary, Option<LoopState>), EngineError> {
+    let phys = run.phys;
+    let c = run.controls;
+    let comp = run.spec.composition;
+    let state = match start {
+        Start::Fresh(sm) => initial_state(run, *sm, tape)?,
+        Start::Resumed(state) => *state,
+    };
+    let LoopState {
+        mut model,
+        mut sys,
+        mut s_prev,
+        mut previous,
+        mut dt,
+        mut steps,
+        mut total_retries,
+        mut total_iters,
+        mut mass_lost,
+        e0,
+        mut e_out,
+        mut e_scale,
+        mut last_row,
+        mut prev_rate,
+        mut prev_slope,
+        mut last_domain_failure,
+    } = state;
     let settings = NewtonSettings {
         max_iterations: c.newton_max_iterations,
         tol_correction: c.newton_tol_correction,
         tol_residual: c.newton_tol_residual,
         max_dln: c.newton_max_dln,
     };
-    let row0 = make_row(run, &model, &sys, 0, 0.0, &stats, 0.0, e0, 0.0);
-    emit(observer, c, &row0, &model, &sys);
-    let mut last_row = row0;
     let mass_loss_on = run.spec.mass_loss && phys.escape.is_some();
-    // The rate of the previous step and the age it was evaluated at (for the second-order
-    // extrapolation of Ṁ over the step, see `extrapolated_rate`).
-    let mut prev_rate: Option<(f64, f64)> = None;
-    // The slope of Ṁ over the step before (the extrapolation is used only while the trend
-    // keeps its sign, see `trend_slope`).
-    let mut prev_slope = 0.0_f64;
-    // The last microphysics-domain failure of any attempt: (accepted steps at the time, text).
-    let mut last_domain_failure: Option<(usize, String)> = None;
-
+    // The loop state as it stands (cloned: only when a checkpoint is taken).
+    macro_rules! snapshot {
+        () => {
+            LoopState {
+                model: model.clone(),
+                sys: sys.clone(),
+                s_prev: s_prev.clone(),
+                previous: previous.clone(),
+                dt,
+                steps,
+                total_retries,
+                total_iters,
+                mass_lost,
+                e0,
+                e_out,
+                e_scale,
+                last_row: last_row.clone(),
+                prev_rate,
+                prev_slope,
+                last_domain_failure: last_domain_failure.clone(),
+            }
+        };
+    }
     let stop = loop {
         if model.age_s >= run.max_age_s * (1.0 - 1e-12) {
             break StopReason::MaxAge;
@@ -1053,8 +1364,9 @@ fn evolve_from(
                 //    in one of the last DOMAIN_MEMORY_STEPS steps (which then only went on
                 //    at ever smaller Δt along the table's edge).
                 let recent = last_domain_failure
+                    .as_ref()
                     .filter(|(at, _)| steps.saturating_sub(*at) <= DOMAIN_MEMORY_STEPS)
-                    .map(|(_, m)| m);
+                    .map(|(_, m)| m.clone());
                 if let Some(detail) = domain_failure.or(recent) {
                     break StopReason::OutsideMicrophysicsDomain {
                         age_yr: model.age_s / YEAR_S,
@@ -1079,7 +1391,7 @@ fn evolve_from(
         // Backward Euler: the step's energy loss uses end-of-step luminosities.
         e_out += (model.l[0] - stats_l_radio(run, &model)?) * dt;
         e_scale += model.l[0].abs() * dt;
-        stats = StepStats {
+        let stats = StepStats {
             mdot: rate,
             f_xuv: fx,
             f_bol: f_bol(phys, &run.orbit, model.age_s)?,
@@ -1094,7 +1406,7 @@ fn evolve_from(
             0.0
         };
         let row = make_row(run, &model, &sys, steps, dt, &stats, mass_lost, e_now, rel);
-        emit(observer, c, &row, &model, &sys);
+        emit(tape, c, &row, &model, &sys);
         last_row = row;
         // Next dt.
         let grow = if ratio > 0.0 {
@@ -1123,20 +1435,39 @@ fn evolve_from(
                 reason: UnboundReason::BeyondBondiRadius,
             };
         }
+        if plan.every_steps > 0 && steps.is_multiple_of(plan.every_steps) {
+            let ck = Checkpoint::new(
+                run,
+                plan,
+                snapshot!(),
+                tape.events.clone(),
+                t0.elapsed().as_secs_f64(),
+                None,
+            );
+            tape.inner.on_checkpoint(&ck);
+        }
     };
-    let mut final_row = last_row;
-    final_row.mass_lost_g = mass_lost;
-    Ok(RunSummary {
-        stop,
+    let kept = (plan.every_steps > 0).then(|| snapshot!());
+    let state = LoopState {
+        model,
+        sys,
+        s_prev,
+        previous,
+        dt,
         steps,
-        retries: total_retries,
-        newton_iterations: total_iters,
-        mass_lost_g: mass_lost,
-        initial_entropy_kb: s0_kb,
-        final_row: Some(final_row),
-        wall_time_s: t0.elapsed().as_secs_f64(),
-        final_model: Some(model),
-    })
+        total_retries,
+        total_iters,
+        mass_lost,
+        e0,
+        e_out,
+        e_scale,
+        last_row,
+        prev_rate,
+        prev_slope,
+        last_domain_failure,
+    };
+    let summary = state.into_summary(stop, plan.attempt.s_kb, t0.elapsed().as_secs_f64());
+    Ok((summary, kept))
 }
 
 fn stats_l_radio(run: &Run<'_>, model: &Model) -> Result<f64, PhysicsError> {

@@ -8,7 +8,9 @@
 //! [`CoreModel`], [`HostStar`], [`MassLoss`] (implemented by thin adapters over
 //! `kelvin-planet`, or by the stand-ins in [`testing`]).
 //!
-//! Entry points: [`evolve`] (one planet) and [`sweep`] (a grid, counting stop reasons).
+//! Entry points: [`evolve`] (one planet), [`evolve_with_checkpoints`] and [`resume`] (the
+//! same with exact restarts from a [`Checkpoint`]) and [`sweep`] (a grid, counting stop
+//! reasons).
 #![deny(missing_docs)]
 // Index loops mirror the zone/face equations (k−1, k, k+1) and read clearer than zips;
 // negated comparisons are deliberate: they are also true for NaN.
@@ -21,6 +23,7 @@
 #[cfg(feature = "cr16")]
 pub mod adapters;
 pub mod blocktri;
+pub mod checkpoint;
 pub mod controls;
 pub mod error;
 pub mod evolve;
@@ -34,11 +37,12 @@ pub mod solver;
 pub mod sweep;
 pub mod testing;
 
+pub use checkpoint::{Checkpoint, CHECKPOINT_FORMAT_VERSION};
 pub use controls::Controls;
-pub use error::{EngineError, InputError, PhysicsError};
+pub use error::{CheckpointError, EngineError, InputError, PhysicsError};
 pub use evolve::{
-    evolve, HistoryRecorder, HistoryRow, NullObserver, Observer, Profile, RunSummary, StepOutcome,
-    StopReason, UnboundReason,
+    evolve, evolve_with_checkpoints, resume, HistoryRecorder, HistoryRow, NullObserver, Observer,
+    Profile, RunSummary, StepOutcome, StopReason, UnboundReason,
 };
 pub use model::Model;
 pub use physics::{

@@ -1,0 +1,359 @@
+//! Checkpoints of an evolution: everything [`crate::resume`] needs to continue a run
+//! exactly, and their binary form.
+//!
+//! Bytes: an 8-byte magic `KELVINCP`, the format version (u32 little-endian), the CRC-32 of
+//! the rest (u32 little-endian), then the checkpoint in postcard (a compact, non-self-
+//! describing serde format; f64 as its 8 IEEE bytes, so NaN and ±inf round-trip bit for bit).
+
+use crate::controls::Controls;
+use crate::error::{CheckpointError, EngineError};
+use crate::evolve::{
+    Event, HistoryRow, LoopState, Plan, Run, StopReason, UnboundReason, COOLER_RESTARTS,
+};
+use crate::model::Model;
+use crate::physics::Physics;
+use crate::planet::PlanetSpec;
+use kelvin_api::constants::YEAR_S;
+use serde::{Deserialize, Serialize};
+
+/// Version of the binary form written by [`Checkpoint::to_bytes`]; [`Checkpoint::from_bytes`]
+/// reads only this version.
+pub const CHECKPOINT_FORMAT_VERSION: u32 = 1;
+
+const MAGIC: [u8; 8] = *b"KELVINCP";
+const HEADER_LEN: usize = 16;
+
+/// The state of a run after an accepted step (or at its end), from which [`crate::resume`]
+/// continues it bit for bit as if it had not been interrupted.
+///
+/// It holds the evolution loop's state (the model and its solved structure, the entropies
+/// of the step before, the model before for Newton's predictor, Δt, the step, retry and
+/// Newton counters, the mass lost, the energy integrals, the Ṁ extrapolation's history and
+/// the last microphysics-domain failure), which attempt of the cooler-restart loop runs
+/// (restarts so far, its start entropy), the observer events of that attempt so far
+/// (history rows and profiles), the inputs it belongs to (planet, controls, physics ids),
+/// the wall time so far, the kelvin version and, at the end of a run, the stop reason.
+/// Made by [`crate::evolve_with_checkpoints`] and handed to [`crate::Observer::on_checkpoint`].
+#[derive(Clone, Serialize, Deserialize)]
+pub struct Checkpoint {
+    pub(crate) kelvin_version: String,
+    pub(crate) inputs: Inputs,
+    pub(crate) restarts: usize,
+    pub(crate) start_entropy_kb: f64,
+    pub(crate) state: LoopState,
+    pub(crate) events: Vec<Event>,
+    pub(crate) wall_time_s: f64,
+    pub(crate) stop: Option<SavedStop>,
+}
+
+/// The inputs of the run a checkpoint belongs to.
+#[derive(Clone, Serialize, Deserialize)]
+pub(crate) struct Inputs {
+    spec: PlanetSpec,
+    controls: Controls,
+    /// Ids of the physics components (EOS, opacity, boundary, core, host, escape).
+    physics: Vec<String>,
+}
+
+fn physics_ids(phys: &Physics) -> Vec<String> {
+    [
+        phys.eos.id(),
+        phys.opacity.id(),
+        phys.boundary.id(),
+        phys.core.id(),
+        phys.host.id(),
+        phys.escape.as_ref().map_or("none", |e| e.id()),
+    ]
+    .iter()
+    .map(|s| (*s).to_string())
+    .collect()
+}
+
+/// [`StopReason`] for postcard, which cannot read its internally tagged serde form.
+#[derive(Clone, Serialize, Deserialize)]
+pub(crate) enum SavedStop {
+    MaxAge,
+    EnvelopeStripped {
+        age_yr: f64,
+    },
+    EnvelopeUnbound {
+        age_yr: f64,
+        reason: UnboundReason,
+    },
+    OutsideMicrophysicsDomain {
+        age_yr: f64,
+        detail: String,
+    },
+    NumericalFailure {
+        age_yr: f64,
+        dt_yr: f64,
+        reason: String,
+    },
+    MaxSteps,
+}
+
+impl From<&StopReason> for SavedStop {
+    fn from(s: &StopReason) -> Self {
+        match s.clone() {
+            StopReason::MaxAge => Self::MaxAge,
+            StopReason::EnvelopeStripped { age_yr } => Self::EnvelopeStripped { age_yr },
+            StopReason::EnvelopeUnbound { age_yr, reason } => {
+                Self::EnvelopeUnbound { age_yr, reason }
+            }
+            StopReason::OutsideMicrophysicsDomain { age_yr, detail } => {
+                Self::OutsideMicrophysicsDomain { age_yr, detail }
+            }
+            StopReason::NumericalFailure {
+                age_yr,
+                dt_yr,
+                reason,
+            } => Self::NumericalFailure {
+                age_yr,
+                dt_yr,
+                reason,
+            },
+            StopReason::MaxSteps => Self::MaxSteps,
+        }
+    }
+}
+
+impl From<SavedStop> for StopReason {
+    fn from(s: SavedStop) -> Self {
+        match s {
+            SavedStop::MaxAge => Self::MaxAge,
+            SavedStop::EnvelopeStripped { age_yr } => Self::EnvelopeStripped { age_yr },
+            SavedStop::EnvelopeUnbound { age_yr, reason } => {
+                Self::EnvelopeUnbound { age_yr, reason }
+            }
+            SavedStop::OutsideMicrophysicsDomain { age_yr, detail } => {
+                Self::OutsideMicrophysicsDomain { age_yr, detail }
+            }
+            SavedStop::NumericalFailure {
+                age_yr,
+                dt_yr,
+                reason,
+            } => Self::NumericalFailure {
+                age_yr,
+                dt_yr,
+                reason,
+            },
+            SavedStop::MaxSteps => Self::MaxSteps,
+        }
+    }
+}
+
+fn corrupt(reason: impl Into<String>) -> CheckpointError {
+    CheckpointError::Corrupt {
+        reason: reason.into(),
+    }
+}
+
+impl Checkpoint {
+    pub(crate) fn new(
+        run: &Run<'_>,
+        plan: &Plan,
+        state: LoopState,
+        events: Vec<Event>,
+        wall_time_s: f64,
+        stop: Option<&StopReason>,
+    ) -> Self {
+        Self {
+            kelvin_version: env!("CARGO_PKG_VERSION").to_string(),
+            inputs: Inputs {
+                spec: run.spec.clone(),
+                controls: run.controls.clone(),
+                physics: physics_ids(run.phys),
+            },
+            restarts: plan.attempt.restarts,
+            start_entropy_kb: plan.attempt.s_kb,
+            state,
+            events,
+            wall_time_s,
+            stop: stop.map(SavedStop::from),
+        }
+    }
+
+    /// The kelvin version that wrote it.
+    pub fn kelvin_version(&self) -> &str {
+        &self.kelvin_version
+    }
+
+    /// Accepted steps of the running attempt (its model number).
+    pub fn steps(&self) -> usize {
+        self.state.steps
+    }
+
+    /// Age of the model [yr].
+    pub fn age_yr(&self) -> f64 {
+        self.state.model.age_s / YEAR_S
+    }
+
+    /// The model (the last accepted one).
+    pub fn model(&self) -> &Model {
+        &self.state.model
+    }
+
+    /// Cooler restarts before the running attempt.
+    pub fn restarts(&self) -> usize {
+        self.restarts
+    }
+
+    /// Initial entropy of the running attempt [k_B/baryon].
+    pub fn start_entropy_kb(&self) -> f64 {
+        self.start_entropy_kb
+    }
+
+    /// Whether the run had ended (the final checkpoint).
+    pub fn is_complete(&self) -> bool {
+        self.stop.is_some()
+    }
+
+    /// Why the run ended, for a complete checkpoint.
+    pub fn stop(&self) -> Option<StopReason> {
+        self.stop.clone().map(StopReason::from)
+    }
+
+    /// The history rows of the running attempt so far, model 0 first.
+    pub fn rows(&self) -> impl Iterator<Item = &HistoryRow> {
+        self.events.iter().filter_map(|e| match e {
+            Event::Step(r) => Some(r),
+            Event::Profile(..) => None,
+        })
+    }
+
+    /// The binary form (see the module docs).
+    pub fn to_bytes(&self) -> Vec<u8> {
+        // Cannot fail: every field is a number, string, sequence of known length or enum.
+        // Were it to, the empty body would be refused by `from_bytes` as corrupt.
+        let body = postcard::to_allocvec(self).unwrap_or_default();
+        let mut out = Vec::with_capacity(HEADER_LEN + body.len());
+        out.extend_from_slice(&MAGIC);
+        out.extend_from_slice(&CHECKPOINT_FORMAT_VERSION.to_le_bytes());
+        out.extend_from_slice(&crc32fast::hash(&body).to_le_bytes());
+        out.extend_from_slice(&body);
+        out
+    }
+
+    /// Reads the binary form of [`Checkpoint::to_bytes`]: errors for bytes that are not a
+    /// checkpoint, of another format version, truncated, damaged or inconsistent
+    /// ([`EngineError::Checkpoint`]).
+    pub fn from_bytes(bytes: &[u8]) -> Result<Checkpoint, EngineError> {
+        Self::decode(bytes).map_err(EngineError::from)
+    }
+
+    fn decode(bytes: &[u8]) -> Result<Checkpoint, CheckpointError> {
+        let word = |at: usize| -> Option<u32> {
+            bytes
+                .get(at..at + 4)
+                .and_then(|b| <[u8; 4]>::try_from(b).ok())
+                .map(u32::from_le_bytes)
+        };
+        match bytes.get(..MAGIC.len()) {
+            Some(m) if m == MAGIC => {}
+            _ if MAGIC.starts_with(bytes) => return Err(corrupt("truncated header")),
+            _ => return Err(CheckpointError::NotACheckpoint),
+        }
+        let (Some(version), Some(crc)) = (word(8), word(12)) else {
+            return Err(corrupt("truncated header"));
+        };
+        if version != CHECKPOINT_FORMAT_VERSION {
+            return Err(CheckpointError::UnsupportedVersion {
+                found: version,
+                supported: CHECKPOINT_FORMAT_VERSION,
+            });
+        }
+        let body = bytes.get(HEADER_LEN..).unwrap_or_default();
+        if crc32fast::hash(body) != crc {
+            return Err(corrupt("checksum mismatch (truncated or damaged)"));
+        }
+        let (ck, rest) = postcard::take_from_bytes::<Checkpoint>(body)
+            .map_err(|e| corrupt(format!("undecodable: {e}")))?;
+        if !rest.is_empty() {
+            return Err(corrupt(format!("{} trailing bytes", rest.len())));
+        }
+        ck.validate()?;
+        Ok(ck)
+    }
+
+    /// The shapes the loop relies on.
+    fn validate(&self) -> Result<(), CheckpointError> {
+        let s = &self.state;
+        let n = s.model.n();
+        let shapes = s.model.is_consistent()
+            && s.s_prev.len() == n
+            && s.sys.zones.len() == n
+            && s.sys.faces.len() == n
+            && s.previous.as_ref().is_none_or(|(m, _)| m.is_consistent())
+            && self.restarts <= COOLER_RESTARTS;
+        if shapes {
+            Ok(())
+        } else {
+            Err(corrupt("inconsistent model state"))
+        }
+    }
+
+    /// Errors unless `spec`, `controls` and `phys` are the saved run's (bitwise).
+    pub(crate) fn check_inputs(
+        &self,
+        spec: &PlanetSpec,
+        phys: &Physics,
+        controls: &Controls,
+    ) -> Result<(), CheckpointError> {
+        if !same(spec, &self.inputs.spec) {
+            return Err(CheckpointError::Mismatch { what: "planet" });
+        }
+        if !same(controls, &self.inputs.controls) {
+            return Err(CheckpointError::Mismatch { what: "controls" });
+        }
+        if physics_ids(phys) != self.inputs.physics {
+            return Err(CheckpointError::Mismatch { what: "physics" });
+        }
+        Ok(())
+    }
+}
+
+/// Whether two values have the same postcard bytes (bitwise, NaN-safe).
+fn same<T: Serialize>(a: &T, b: &T) -> bool {
+    match (postcard::to_allocvec(a), postcard::to_allocvec(b)) {
+        (Ok(x), Ok(y)) => x == y,
+        _ => false,
+    }
+}
+
+impl std::fmt::Debug for Checkpoint {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        f.debug_struct("Checkpoint")
+            .field("kelvin_version", &self.kelvin_version)
+            .field("steps", &self.steps())
+            .field("age_yr", &self.age_yr())
+            .field("zones", &self.state.model.n())
+            .field("restarts", &self.restarts)
+            .field("start_entropy_kb", &self.start_entropy_kb)
+            .field("events", &self.events.len())
+            .field("stop", &self.stop())
+            .finish()
+    }
+}
+
+#[cfg(test)]
+#[allow(clippy::unwrap_used)]
+mod tests {
+    #[test]
+    fn postcard_keeps_every_f64_bit() {
+        let xs = vec![
+            f64::NAN,
+            -f64::NAN,
+            f64::from_bits(0x7ff0_0000_0000_0001),
+            f64::INFINITY,
+            f64::NEG_INFINITY,
+            -0.0,
+            f64::MIN_POSITIVE / 3.0,
+            f64::MAX,
+            1.0 / 3.0,
+        ];
+        let b = postcard::to_allocvec(&xs).unwrap();
+        let back: Vec<f64> = postcard::from_bytes(&b).unwrap();
+        let bits = |v: &[f64]| v.iter().map(|x| x.to_bits()).collect::<Vec<_>>();
+        assert_eq!(bits(&xs), bits(&back));
+    }
+}
