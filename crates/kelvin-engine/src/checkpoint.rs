@@ -8,7 +8,7 @@
 use crate::controls::Controls;
 use crate::error::{CheckpointError, EngineError};
 use crate::evolve::{
-    Event, HistoryRow, LoopState, Plan, Run, StopReason, UnboundReason, COOLER_RESTARTS,
+    Event, HistoryRow, LoopState, Plan, Profile, Run, StopReason, UnboundReason, COOLER_RESTARTS,
 };
 use crate::model::Model;
 use crate::physics::Physics;
@@ -218,6 +218,14 @@ impl Checkpoint {
         self.events.iter().filter_map(|e| match e {
             Event::Step(r) => Some(r),
             Event::Profile(..) => None,
+        })
+    }
+
+    /// The profiles of the running attempt so far.
+    pub fn profiles(&self) -> impl Iterator<Item = &Profile> {
+        self.events.iter().filter_map(|e| match e {
+            Event::Step(_) => None,
+            Event::Profile(_, p) => Some(p.as_ref()),
         })
     }
 
