@@ -6,7 +6,7 @@
 mod common;
 
 use approx::{assert_abs_diff_eq, assert_relative_eq};
-use common::{ln_rho_of, ln_t_of, plain_mesa, plain_opal, shared};
+use common::{data_file, ln_rho_of, ln_t_of, plain_mesa, plain_opal};
 use kelvin_api::{Composition, Opacity};
 use kelvin_kap::{BlendShape, Cr16Opacity, Cr16Options, FreedmanZScaling};
 use std::f64::consts::{LN_10, PI};
@@ -18,9 +18,7 @@ fn log_kappa(k: &Cr16Opacity, comp: &Composition, r: f64, t: f64) -> (f64, f64) 
 
 #[test]
 fn below_the_blend_it_is_the_freedman_table_scaled_by_the_2014_met_term() {
-    let (log_t, log_r, vals) = plain_mesa(&shared(
-        "data/opacity/freedman2008/lowT_Freedman11_z0.02.data",
-    ));
+    let (log_t, log_r, vals) = plain_mesa(&data_file("lowT_Freedman11_z0.02.data"));
     let k = Cr16Opacity::new(Cr16Options::default()).unwrap();
     let z002 = Composition {
         x: 0.72,
@@ -60,8 +58,8 @@ fn below_the_blend_it_is_the_freedman_table_scaled_by_the_2014_met_term() {
 
 #[test]
 fn above_the_blend_it_is_opal_linear_in_x_at_the_published_nodes() {
-    let (log_t, log_r, a) = plain_opal(&shared("data/opacity/opal_gs98/opal_gs98_X0.70_Z0.03.txt"));
-    let (_, _, b) = plain_opal(&shared("data/opacity/opal_gs98/opal_gs98_X0.80_Z0.03.txt"));
+    let (log_t, log_r, a) = plain_opal(&data_file("opal_gs98_X0.70_Z0.03.txt"));
+    let (_, _, b) = plain_opal(&data_file("opal_gs98_X0.80_Z0.03.txt"));
     let k = Cr16Opacity::new(Cr16Options::default()).unwrap();
     let comp = Composition::cr16();
     let mut n = 0;

@@ -1,11 +1,12 @@
-//! The Freedman et al. (2014) fit against the values in `shared/data/opacity/freedman2014_fit.md`
-//! and its coefficient CSV; the ideal-gas pressure against the Freedman (2008) table's (P, ρ).
+//! The Freedman et al. (2014) fit against the values in `tests/data/freedman2014_fit.md` and its
+//! coefficient CSV (copies of the shared data set's files, see `tests/data/README.md`); the
+//! ideal-gas pressure against the Freedman (2008) table's (P, ρ).
 #![allow(clippy::unwrap_used, clippy::expect_used, clippy::panic)]
 
 mod common;
 
 use approx::{assert_abs_diff_eq, assert_relative_eq};
-use common::shared;
+use common::data_file;
 use kelvin_api::constants::{K_BOLTZMANN_CGS, M_U_CGS};
 use kelvin_api::{Composition, KapError, Opacity};
 use kelvin_kap::freedman14::{met_term_high_p, molecular_mu, COEFFS_T_GE_800K, COEFFS_T_LT_800K};
@@ -13,7 +14,7 @@ use kelvin_kap::{parse_freedman08_raw, Freedman14, Freedman14Domain};
 
 #[test]
 fn coefficients_match_the_csv_digit_for_digit() {
-    let csv = shared("data/opacity/freedman2014_fit_coefficients.csv");
+    let csv = data_file("freedman2014_fit_coefficients.csv");
     let mut n = 0;
     for l in csv.lines().filter(|l| l.starts_with('c')) {
         let f: Vec<&str> = l.split(',').collect();
@@ -57,7 +58,7 @@ fn fit_against_the_freedman08_table_matches_the_notes_statistics() {
     // dex, rms = 0.189 dex, max |diff| = 0.57 dex (printed to 3 / 2 decimals).
     let raw = parse_freedman08_raw(
         "Freedman2008_MH0.0_datafile1.txt",
-        &shared("data/opacity/freedman2008/Freedman2008_MH0.0_datafile1.txt"),
+        &data_file("Freedman2008_MH0.0_datafile1.txt"),
     )
     .unwrap();
     let fit = Freedman14 {
@@ -125,7 +126,7 @@ fn ideal_gas_mu_matches_the_freedman08_tables_p_rho_pairs_below_1000_k() {
     // (< 1%) and the X, Y of the solar mix (Lodders 2003 proto-solar X = 0.711, Y = 0.274).
     let raw = parse_freedman08_raw(
         "Freedman2008_MH0.0_datafile1.txt",
-        &shared("data/opacity/freedman2008/Freedman2008_MH0.0_datafile1.txt"),
+        &data_file("Freedman2008_MH0.0_datafile1.txt"),
     )
     .unwrap();
     let mu_model = molecular_mu(&Composition {

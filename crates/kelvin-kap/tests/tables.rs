@@ -5,7 +5,7 @@
 mod common;
 
 use approx::assert_abs_diff_eq;
-use common::{ln_rho_of, ln_t_of, plain_mesa, plain_opal, shared};
+use common::{data_file, ln_rho_of, ln_t_of, plain_mesa, plain_opal};
 use kelvin_api::{Composition, KapError, Opacity};
 use kelvin_kap::freedman08::LOWT_FREEDMAN11_Z002;
 use kelvin_kap::opal_gs98::{OPAL_GS98_FILES, OPAL_X, OPAL_Z};
@@ -19,42 +19,57 @@ fn hex(bytes: &[u8]) -> String {
     bytes.iter().map(|b| format!("{b:02x}")).collect()
 }
 
+/// The embedded strings are the files of `data/` whose SHA-256 `SHA256SUMS` records (the
+/// digests of the shared originals, see `data/README.md`), and every listed file is embedded.
 #[test]
-fn embedded_tables_match_sha256sums_and_the_shared_originals() {
+fn embedded_tables_match_sha256sums() {
     let dir = concat!(env!("CARGO_MANIFEST_DIR"), "/data");
     let sums = std::fs::read_to_string(format!("{dir}/SHA256SUMS")).unwrap();
-    let mut embedded: Vec<(&str, &str, String)> = vec![(
-        "lowT_Freedman11_z0.02.data",
-        LOWT_FREEDMAN11_Z002,
-        "data/opacity/freedman2008/lowT_Freedman11_z0.02.data".to_string(),
-    )];
+    let mut embedded: Vec<(&str, &str)> =
+        vec![("lowT_Freedman11_z0.02.data", LOWT_FREEDMAN11_Z002)];
     for row in OPAL_GS98_FILES {
-        for (name, text) in row {
-            embedded.push((name, text, format!("data/opacity/opal_gs98/{name}")));
-        }
+        embedded.extend(row);
     }
     assert_eq!(sums.lines().count(), embedded.len());
-    for (name, text, shared_rel) in embedded {
+    for (name, text) in embedded {
         let line = sums
             .lines()
             .find(|l| l.ends_with(name))
             .unwrap_or_else(|| panic!("{name} not in SHA256SUMS"));
         let want = line.split_whitespace().next().unwrap();
         assert_eq!(hex(&Sha256::digest(text.as_bytes())), want, "{name}");
-        assert_eq!(
-            text,
-            shared(&shared_rel),
-            "{name} differs from shared/{shared_rel}"
-        );
+        // The file on disk (checked against SHA256SUMS by `data_file`) is the embedded text.
+        assert_eq!(text, data_file(name), "{name}");
+    }
+}
+
+/// The test-only reference files in `tests/data/` match their `SHA256SUMS`, which lists
+/// exactly the files there besides the README.
+#[test]
+fn test_data_files_match_sha256sums() {
+    let dir = concat!(env!("CARGO_MANIFEST_DIR"), "/tests/data");
+    let sums = std::fs::read_to_string(format!("{dir}/SHA256SUMS")).unwrap();
+    let mut listed: Vec<&str> = sums
+        .lines()
+        .map(|l| l.split_once("  ").unwrap().1)
+        .collect();
+    listed.sort_unstable();
+    let mut present: Vec<String> = std::fs::read_dir(dir)
+        .unwrap()
+        .map(|e| e.unwrap().file_name().into_string().unwrap())
+        .filter(|n| n != "SHA256SUMS" && n != "README.md")
+        .collect();
+    present.sort_unstable();
+    assert_eq!(listed, present);
+    for name in listed {
+        assert!(!data_file(name).is_empty(), "{name}");
     }
 }
 
 #[test]
 fn freedman_table_nodes_are_reproduced() {
     // Every one of the 125 x 86 published nodes of MESA's lowT_Freedman11_z0.02 table.
-    let (log_t, log_r, vals) = plain_mesa(&shared(
-        "data/opacity/freedman2008/lowT_Freedman11_z0.02.data",
-    ));
+    let (log_t, log_r, vals) = plain_mesa(&data_file("lowT_Freedman11_z0.02.data"));
     assert_eq!((log_t.len(), log_r.len()), (125, 86));
     let kap = Freedman08::new(FreedmanZScaling::Unscaled).unwrap();
     let comp = Composition::cr16();
@@ -75,8 +90,7 @@ fn opal_table_nodes_are_reproduced_for_all_six_compositions() {
     let kap = OpalGs98::new().unwrap();
     for (ix, row) in OPAL_GS98_FILES.iter().enumerate() {
         for (iz, (name, _)) in row.iter().enumerate() {
-            let (log_t, log_r, vals) =
-                plain_opal(&shared(&format!("data/opacity/opal_gs98/{name}")));
+            let (log_t, log_r, vals) = plain_opal(&data_file(name));
             assert_eq!((log_t.len(), log_r.len()), (70, 19), "{name}");
             let comp = Composition {
                 x: OPAL_X[ix],
@@ -124,8 +138,8 @@ fn opal_table_nodes_are_reproduced_for_all_six_compositions() {
 fn opal_interpolation_at_cr16_composition_is_linear_in_log_kappa_between_x_tables() {
     // CR16: X = 0.72, Z = 0.03 (a tabulated Z): log kappa = 0.8 t(0.70, 0.03) + 0.2 t(0.80, 0.03)
     // at the published nodes. Both the cached (Cr16 default) and the per-call path.
-    let (log_t, log_r, a) = plain_opal(&shared("data/opacity/opal_gs98/opal_gs98_X0.70_Z0.03.txt"));
-    let (_, _, b) = plain_opal(&shared("data/opacity/opal_gs98/opal_gs98_X0.80_Z0.03.txt"));
+    let (log_t, log_r, a) = plain_opal(&data_file("opal_gs98_X0.70_Z0.03.txt"));
+    let (_, _, b) = plain_opal(&data_file("opal_gs98_X0.80_Z0.03.txt"));
     let comp = Composition::cr16();
     let direct = OpalGs98::new().unwrap();
     let cached = OpalGs98::with_cache(comp.x, comp.z).unwrap();
@@ -146,8 +160,8 @@ fn opal_interpolation_at_cr16_composition_is_linear_in_log_kappa_between_x_table
 #[test]
 fn opal_interpolation_in_z_is_linear_in_log_kappa() {
     // Z = 0.025, X = 0.70: halfway between the Z = 0.02 and 0.03 tables in log kappa.
-    let (log_t, log_r, a) = plain_opal(&shared("data/opacity/opal_gs98/opal_gs98_X0.70_Z0.02.txt"));
-    let (_, _, b) = plain_opal(&shared("data/opacity/opal_gs98/opal_gs98_X0.70_Z0.03.txt"));
+    let (log_t, log_r, a) = plain_opal(&data_file("opal_gs98_X0.70_Z0.02.txt"));
+    let (_, _, b) = plain_opal(&data_file("opal_gs98_X0.70_Z0.03.txt"));
     let comp = Composition {
         x: 0.70,
         y: 0.275,
@@ -177,7 +191,7 @@ fn mesa_freedman11_table_agrees_with_the_raw_freedman08_points() {
     // Measured: 292 points inside the table, mean +0.017, rms 0.071, max 0.272 dex.
     let raw = parse_freedman08_raw(
         "Freedman2008_MH0.0_datafile1.txt",
-        &shared("data/opacity/freedman2008/Freedman2008_MH0.0_datafile1.txt"),
+        &data_file("Freedman2008_MH0.0_datafile1.txt"),
     )
     .unwrap();
     assert_eq!(raw.len(), 324);

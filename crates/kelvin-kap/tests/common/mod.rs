@@ -1,11 +1,50 @@
 //! Helpers shared by the integration tests (included with `mod common;`).
 #![allow(dead_code, clippy::unwrap_used, clippy::expect_used, clippy::panic)]
 
-/// Reads a file under the project's `shared/` directory; fails loudly if it is missing.
-pub fn shared(rel: &str) -> String {
-    let path = format!("{}/../../../shared/{rel}", env!("CARGO_MANIFEST_DIR"));
-    std::fs::read_to_string(&path)
-        .unwrap_or_else(|e| panic!("shared data file {path} is required by this test: {e}"))
+/// The directories of the files the tests read, each with a `SHA256SUMS`: the tables embedded
+/// in the library (`data/`) and the test-only reference files (`tests/data/`); provenance in
+/// their READMEs.
+const DATA_DIRS: [&str; 2] = [
+    concat!(env!("CARGO_MANIFEST_DIR"), "/data"),
+    concat!(env!("CARGO_MANIFEST_DIR"), "/tests/data"),
+];
+
+/// Reads a data file by name from `data/` or `tests/data/` and checks its bytes against the
+/// SHA-256 recorded for it in that directory's `SHA256SUMS` (the digest of the original, see
+/// the README there); a missing, unlisted or changed file fails the test loudly.
+pub fn data_file(name: &str) -> String {
+    for dir in DATA_DIRS {
+        let path = format!("{dir}/{name}");
+        if !std::path::Path::new(&path).is_file() {
+            continue;
+        }
+        let text = std::fs::read_to_string(&path)
+            .unwrap_or_else(|e| panic!("data file {path} is unreadable: {e}"));
+        let sums = std::fs::read_to_string(format!("{dir}/SHA256SUMS"))
+            .unwrap_or_else(|e| panic!("{dir}/SHA256SUMS is required by this test: {e}"));
+        let want = sums
+            .lines()
+            .filter_map(|l| l.split_once("  "))
+            .find(|(_, f)| *f == name)
+            .map(|(sum, _)| sum)
+            .unwrap_or_else(|| panic!("{name} is not listed in {dir}/SHA256SUMS"));
+        assert_eq!(
+            sha256_hex(text.as_bytes()),
+            want,
+            "{path} differs from the checksum recorded in SHA256SUMS"
+        );
+        return text;
+    }
+    panic!("data file {name} is required by this test: not found in {DATA_DIRS:?}")
+}
+
+/// SHA-256 of `bytes`, lower-case hex.
+pub fn sha256_hex(bytes: &[u8]) -> String {
+    use sha2::{Digest, Sha256};
+    Sha256::digest(bytes)
+        .iter()
+        .map(|b| format!("{b:02x}"))
+        .collect()
 }
 
 /// ln ρ from (log10 R, log10 T): log10 ρ = log10 R + 3 log10 T − 18.
