@@ -57,7 +57,10 @@ pub fn run(a: &EosArgs) -> Result<(), Box<dyn std::error::Error>> {
     ] {
         if let Some(v) = v {
             if !(v.is_finite() && v > 0.0) {
-                return Err(format!("{name} = {v}: must be a positive finite number").into());
+                return Err(crate::InvalidInput(format!(
+                    "{name} = {v}: must be a positive finite number"
+                ))
+                .into());
             }
         }
     }
@@ -65,7 +68,7 @@ pub fn run(a: &EosArgs) -> Result<(), Box<dyn std::error::Error>> {
     let st = match (a.p_bar, a.rho_cgs) {
         (Some(p), _) => eos.eval_pt(&comp, (p * 1.0e6).ln(), ln_t)?,
         (None, Some(rho)) => eos.eval_rho_t(&comp, rho.ln(), ln_t)?,
-        (None, None) => return Err("give --p-bar or --rho-cgs".into()),
+        (None, None) => return Err(crate::InvalidInput("give --p-bar or --rho-cgs".into()).into()),
     };
     let p = st.ln_p.exp();
     let rho = st.ln_rho.val.exp();

@@ -27,7 +27,7 @@ pub struct EvolveArgs {
     /// Total initial planet mass [M⊕].
     #[arg(long)]
     pub mass_mearth: Option<f64>,
-    /// Initial envelope mass fraction M_env/M_p, 0 < f_env < 1.
+    /// Initial envelope mass fraction M_env/M_p, 1e-8 <= f_env < 1.
     #[arg(long)]
     pub f_env: Option<f64>,
     /// Orbital semi-major axis [AU] (or --flux-fearth).
@@ -45,9 +45,12 @@ pub struct EvolveArgs {
     /// Photo-evaporative mass loss.
     #[arg(long, value_enum)]
     pub mass_loss: Option<OnOff>,
-    /// Output directory.
+    /// Output directory (written whole when the run ends, or not at all).
     #[arg(long)]
     pub out: Option<PathBuf>,
+    /// Replace an earlier run in the output directory (default: refuse it before any work).
+    #[arg(long)]
+    pub overwrite: bool,
     /// Host bolometric luminosity [L☉] (default: the Sun).
     #[arg(long)]
     pub host_lsun: Option<f64>,
@@ -91,6 +94,9 @@ pub fn config_from(a: &EvolveArgs) -> Result<Config, Box<dyn std::error::Error>>
     }
     if let Some(o) = &a.out {
         cfg.run.out = o.clone();
+    }
+    if a.overwrite {
+        cfg.run.overwrite = true;
     }
     if let Some(l) = a.host_lsun {
         cfg.host.luminosity_lsun = l;
@@ -154,11 +160,11 @@ pub fn run(a: &EvolveArgs) -> Result<(), Box<dyn std::error::Error>> {
         out.history_rows, out.profiles
     );
     if let kelvin_engine::StopReason::NumericalFailure { .. } = s.stop {
-        return Err(format!(
-            "the run ended in a numerical failure (the state up to then is in {}); \
+        return Err(crate::NumericalFailure(format!(
+            "the run ended in a numerical failure (the track up to then is in {}); \
              try smaller [controls] time-step targets",
             cfg.run.out.display()
-        )
+        ))
         .into());
     }
     Ok(())

@@ -2,7 +2,10 @@
 
 use clap::{Args, Subcommand};
 use kelvin::config::Config;
-use kelvin::grid::{merge, parse_shard, run_grid, GridOutput, GridSpec, GridTable, RunOptions};
+use kelvin::grid::{
+    check_complete, merge, parse_shard, run_grid, GridOutput, GridSpec, GridTable, RunOptions,
+    RunStatus,
+};
 use kelvin::gridrun::{point_config, run_point, validate_spec};
 use kelvin::physics::SharedTables;
 use std::io::IsTerminal;
@@ -26,8 +29,11 @@ pub struct GridArgs {
     #[arg(long)]
     pub shard: Option<String>,
     /// Skip the runs already in the output folder.
-    #[arg(long)]
+    #[arg(long, conflicts_with = "overwrite")]
     pub resume: bool,
+    /// Replace the grid already in the output folder (default: refuse it before any work).
+    #[arg(long)]
+    pub overwrite: bool,
     /// Leave out wall times, so repeated runs give byte-identical files.
     #[arg(long)]
     pub no_timing: bool,
@@ -44,28 +50,84 @@ pub enum GridSub {
         /// Output folder.
         #[arg(long)]
         out: PathBuf,
+        /// Merge even if runs of the grid are missing (a shard not given or unfinished).
+        #[arg(long)]
+        allow_partial: bool,
     },
+}
+
+/// `grid.json`, written beside `grid.csv`: what the folder holds, so that `merge` can tell a
+/// complete set of shards.
+const MANIFEST: &str = "grid.json";
+
+/// The number of runs of the whole grid recorded in a shard folder's manifest.
+fn manifest_runs(path: &std::path::Path) -> Result<Option<u64>, Box<dyn std::error::Error>> {
+    let m = path.join(MANIFEST);
+    if !path.is_dir() || !m.exists() {
+        return Ok(None);
+    }
+    let text = std::fs::read_to_string(&m).map_err(|e| format!("{}: {e}", m.display()))?;
+    let v: serde_json::Value =
+        serde_json::from_str(&text).map_err(|e| format!("{}: not valid JSON: {e}", m.display()))?;
+    v.get("grid_runs")
+        .and_then(serde_json::Value::as_u64)
+        .map(Some)
+        .ok_or_else(|| format!("{}: no `grid_runs` number", m.display()).into())
 }
 
 /// Runs `kelvin grid`.
 pub fn run(a: &GridArgs) -> Result<(), Box<dyn std::error::Error>> {
-    if let Some(GridSub::Merge { shards, out }) = &a.sub {
+    if let Some(GridSub::Merge {
+        shards,
+        out,
+        allow_partial,
+    }) = &a.sub
+    {
         let tables = shards
             .iter()
             .map(|p| GridTable::read_any(p))
             .collect::<Result<Vec<_>, _>>()?;
         let merged = merge(&tables)?;
+        let mut sizes = Vec::new();
+        for p in shards {
+            sizes.push(manifest_runs(p)?);
+        }
+        let expected = match sizes.iter().copied().collect::<Option<Vec<u64>>>() {
+            Some(v) if v.windows(2).all(|w| w[0] == w[1]) => v.first().copied(),
+            Some(_) => {
+                return Err(crate::InvalidInput(
+                    "merge: the shards' grid.json disagree on the grid's size (shards of \
+                     different grids?)"
+                        .into(),
+                )
+                .into())
+            }
+            None => None,
+        };
+        let complete = match check_complete(&merged, expected) {
+            Err(e) if !allow_partial => return Err(e.into()),
+            Err(e) => {
+                eprintln!("warning: {e}");
+                false
+            }
+            Ok(()) => true,
+        };
         GridOutput::create(out)?.finish(&merged)?;
+        write_manifest(out, expected, None)?;
         println!(
-            "merged {} shards: {} rows into {}",
+            "merged {} shards: {} rows into {}{}",
             shards.len(),
             merged.rows.len(),
-            out.display()
+            out.display(),
+            if complete { "" } else { " (partial)" }
         );
         return Ok(());
     }
     let Some(path) = &a.grid else {
-        return Err("give a grid file: kelvin grid GRID.toml [--jobs N] [--out DIR]".into());
+        return Err(crate::InvalidInput(
+            "give a grid file: kelvin grid GRID.toml [--jobs N] [--out DIR]".into(),
+        )
+        .into());
     };
     let spec = GridSpec::from_path(path)?;
     validate_spec(&spec)?;
@@ -86,6 +148,18 @@ pub fn run(a: &GridArgs) -> Result<(), Box<dyn std::error::Error>> {
         );
     }
     let tables = SharedTables::load(&first)?;
+    let existing = GridOutput::new(&a.out);
+    if !a.resume
+        && !a.overwrite
+        && (existing.csv_path().exists() || existing.journal_path().exists())
+    {
+        return Err(crate::OutputRefused(format!(
+            "{} already holds a grid (grid.csv or an unfinished journal); pass --resume to \
+             continue it or --overwrite to replace it",
+            a.out.display()
+        ))
+        .into());
+    }
     let out = GridOutput::create(&a.out)?;
     let opts = RunOptions {
         jobs: a.jobs.unwrap_or_else(|| {
@@ -104,19 +178,43 @@ pub fn run(a: &GridArgs) -> Result<(), Box<dyn std::error::Error>> {
         record_wall_time: !a.no_timing,
         ..RunOptions::default()
     };
+    let shard = opts.shard;
     let table = run_grid(&spec, &opts, &|p| run_point(p, &tables))?;
     out.finish(&table)?;
-    let failed = table
-        .rows
-        .iter()
-        .filter(|r| matches!(r.status, kelvin::grid::RunStatus::Failed))
+    write_manifest(&a.out, Some(spec.n_runs()), shard)?;
+    let by_run = table.by_run();
+    let failed = by_run
+        .values()
+        .filter(|rows| rows.iter().any(|r| r.status == RunStatus::Failed))
         .count();
     println!(
-        "{} rows ({} failed) written to {} and {}",
+        "{} runs, {} rows ({} runs failed) written to {} and {}",
+        by_run.len(),
         table.rows.len(),
         failed,
         out.csv_path().display(),
         out.parquet_path().display()
     );
+    if !by_run.is_empty() && failed == by_run.len() {
+        return Err(crate::NothingProduced(format!(
+            "every run of the grid failed (see the `error` column of {})",
+            out.csv_path().display()
+        ))
+        .into());
+    }
+    Ok(())
+}
+
+/// Writes `DIR/grid.json`: the whole grid's run count and this folder's shard.
+fn write_manifest(
+    dir: &std::path::Path,
+    grid_runs: Option<u64>,
+    shard: Option<(u64, u64)>,
+) -> Result<(), Box<dyn std::error::Error>> {
+    let v = serde_json::json!({
+        "grid_runs": grid_runs,
+        "shard": shard.map(|(k, n)| format!("{k}/{n}")),
+    });
+    kelvin::grid::write_atomic(&dir.join(MANIFEST), format!("{v:#}\n").as_bytes())?;
     Ok(())
 }

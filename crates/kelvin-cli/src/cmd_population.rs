@@ -46,7 +46,7 @@ pub fn run(a: &ReproduceArgs) -> Result<(), Box<dyn std::error::Error>> {
             }
             if let Some(n) = a.count {
                 if n == 0 {
-                    return Err("--count must be at least 1".into());
+                    return Err(crate::InvalidInput("--count must be at least 1".into()).into());
                 }
                 spec.n_per_orbit = n;
             }

@@ -2,7 +2,8 @@
 
 use clap::{Args, ValueEnum};
 use kelvin::config::{Config, CoreChoice};
-use kelvin::experiments::tables::{read_radius_table, run_cells, write_outputs};
+use kelvin::experiments::tables::{read_radius_table_from, run_cells, write_outputs};
+use kelvin::reference::{ReferenceSource, TABLE2_FILE, TABLE3_FILE, TABLE4_FILE};
 use std::io::IsTerminal;
 use std::path::PathBuf;
 
@@ -41,7 +42,8 @@ pub struct ReproduceArgs {
     /// The result to reproduce.
     #[arg(value_enum)]
     pub experiment: Experiment,
-    /// The paper's values (CSV); default: the project's copy in reference/.
+    /// The paper's values (CSV); default: the copy of the project's reference/ embedded in
+    /// the binary.
     #[arg(long)]
     pub reference: Option<PathBuf>,
     /// Base configuration for physics and controls (planet keys are set per cell).
@@ -82,22 +84,19 @@ pub fn run(a: &ReproduceArgs) -> Result<(), Box<dyn std::error::Error>> {
     let (name, file, core, title) = match a.experiment {
         Experiment::Table2 => (
             "table2",
-            "table2_rocky_10gyr_radii.csv",
+            TABLE2_FILE,
             CoreChoice::Rocky,
             "CR16 Table 2 (rocky cores, 10 Gyr): paper vs kelvin",
         ),
         _ => (
             "table3",
-            "table3_icerock_10gyr_radii.csv",
+            TABLE3_FILE,
             CoreChoice::Icerock,
             "CR16 Table 3 (ice-rock cores, 10 Gyr): paper vs kelvin",
         ),
     };
-    let reference = a
-        .reference
-        .clone()
-        .unwrap_or_else(|| PathBuf::from("reference").join(file));
-    let cells = read_radius_table(&reference)?;
+    let reference = ReferenceSource::or_embedded(a.reference.as_deref(), file);
+    let cells = read_radius_table_from(&reference)?;
     let base = base_config(a)?;
     let jobs = jobs_or_cores(a.jobs);
     let out = a
@@ -153,10 +152,7 @@ pub(crate) fn jobs_or_cores(jobs: Option<usize>) -> usize {
 
 fn run_table4(a: &ReproduceArgs) -> Result<(), Box<dyn std::error::Error>> {
     use kelvin::experiments::table4::reproduce_table4;
-    let reference = a
-        .reference
-        .clone()
-        .unwrap_or_else(|| PathBuf::from("reference/table4_fit_coefficients.csv"));
+    let reference = ReferenceSource::or_embedded(a.reference.as_deref(), TABLE4_FILE);
     let base = base_config(a)?;
     let out = a
         .out

@@ -3,15 +3,13 @@
 
 use crate::cmd_reproduce::{jobs_or_cores, ReproduceArgs};
 use kelvin::experiments::table1::reproduce_table1;
+use kelvin::reference::{ReferenceSource, TABLE1_FILE};
 use std::io::IsTerminal;
 use std::path::PathBuf;
 
 /// Runs `kelvin reproduce table1 [--reference F] [--config F] [--out DIR] [--jobs N]`.
 pub fn run(a: &ReproduceArgs) -> Result<(), Box<dyn std::error::Error>> {
-    let reference = a
-        .reference
-        .clone()
-        .unwrap_or_else(|| PathBuf::from("reference").join("table1_jovian_radii.csv"));
+    let reference = ReferenceSource::or_embedded(a.reference.as_deref(), TABLE1_FILE);
     let base = crate::cmd_reproduce::base_config(a)?;
     let out = a
         .out

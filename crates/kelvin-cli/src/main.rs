@@ -52,6 +52,7 @@ fn main() -> ExitCode {
     match result {
         Ok(()) => ExitCode::SUCCESS,
         Err(e) => {
+            let code = exit_code(e.as_ref());
             let top = e.to_string();
             eprintln!("error: {top}");
             let mut src = e.source();
@@ -62,7 +63,109 @@ fn main() -> ExitCode {
                 }
                 src = s.source();
             }
-            ExitCode::FAILURE
+            ExitCode::from(code)
         }
     }
+}
+
+/// Exit code: nothing was produced (a run that stopped before its first step, a grid whose
+/// every run failed). See docs/errors.md for every code.
+pub const EXIT_NOTHING_PRODUCED: u8 = 3;
+
+/// An outcome that yielded no result, with the reason (exit code 3).
+#[derive(Debug)]
+pub struct NothingProduced(pub String);
+
+impl std::fmt::Display for NothingProduced {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        f.write_str(&self.0)
+    }
+}
+
+impl std::error::Error for NothingProduced {}
+
+/// Invalid input found by the command itself (a flag's value out of range, a missing
+/// argument; exit code 2, as clap's own usage errors).
+#[derive(Debug)]
+pub struct InvalidInput(pub String);
+
+impl std::fmt::Display for InvalidInput {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        f.write_str(&self.0)
+    }
+}
+
+impl std::error::Error for InvalidInput {}
+
+/// An output folder that may not be written (it holds results and neither resuming nor
+/// overwriting was asked for; exit code 4).
+#[derive(Debug)]
+pub struct OutputRefused(pub String);
+
+impl std::fmt::Display for OutputRefused {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        f.write_str(&self.0)
+    }
+}
+
+impl std::error::Error for OutputRefused {}
+
+/// A run that ended in a numerical failure; its run directory holds the track up to then
+/// (exit code 5).
+#[derive(Debug)]
+pub struct NumericalFailure(pub String);
+
+impl std::fmt::Display for NumericalFailure {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        f.write_str(&self.0)
+    }
+}
+
+impl std::error::Error for NumericalFailure {}
+
+/// The exit code of an error (docs/errors.md): 2 invalid input (flags, config, grid file,
+/// reference table), 3 nothing produced, 4 output directory refused (exists, locked, foreign,
+/// nothing to resume), 5 numerical failure, 1 anything else (I/O, tables, …).
+fn exit_code(e: &(dyn std::error::Error + 'static)) -> u8 {
+    use kelvin::grid::GridError as G;
+    use kelvin::run::RunError as R;
+    if e.is::<NothingProduced>() {
+        return EXIT_NOTHING_PRODUCED;
+    }
+    if e.is::<NumericalFailure>() {
+        return 5;
+    }
+    if e.is::<InvalidInput>()
+        || e.is::<kelvin::config::ConfigError>()
+        || e.is::<kelvin::physics::BuildError>()
+    {
+        return 2;
+    }
+    if e.is::<kelvin::rundir::RunDirError>() || e.is::<OutputRefused>() {
+        return 4;
+    }
+    if let Some(r) = e.downcast_ref::<R>() {
+        return match r {
+            R::Build(_) => 2,
+            R::NotEvolved { .. } => EXIT_NOTHING_PRODUCED,
+            R::RunDir(_) => 4,
+            R::Engine(kelvin_engine::EngineError::Input(_)) => 2,
+            R::Engine(kelvin_engine::EngineError::InitialModel { .. }) => EXIT_NOTHING_PRODUCED,
+            _ => 1,
+        };
+    }
+    if let Some(g) = e.downcast_ref::<G>() {
+        return match g {
+            G::Io { .. } | G::Parquet { .. } | G::Arrow { .. } => 1,
+            G::IncompleteMerge { .. } => 4,
+            _ => 2,
+        };
+    }
+    if e.is::<kelvin::experiments::tables::ReproduceError>() {
+        return match e.downcast_ref::<kelvin::experiments::tables::ReproduceError>() {
+            Some(kelvin::experiments::tables::ReproduceError::Reference { .. }) => 2,
+            _ => 1,
+        };
+    }
+    1
 }

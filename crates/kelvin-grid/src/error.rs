@@ -138,6 +138,32 @@ pub enum GridError {
         /// File.
         origin: String,
     },
+    /// The grid has more runs than one grid file may declare ([`crate::spec::MAX_RUNS`]).
+    #[error(
+        "{origin}: the axes give {runs} runs, more than the limit of {limit} per grid file; \
+         split the grid into several files"
+    )]
+    GridTooLarge {
+        /// File.
+        origin: String,
+        /// Runs declared.
+        runs: u64,
+        /// The limit.
+        limit: u64,
+    },
+    /// `merge` was given an incomplete set of shards.
+    #[error(
+        "merge: {missing} of {expected} runs are missing (first missing run ids: {first}); \
+         a shard is probably missing: give every shard, or --allow-partial to merge what is there"
+    )]
+    IncompleteMerge {
+        /// Runs expected.
+        expected: u64,
+        /// Runs missing.
+        missing: u64,
+        /// The first missing run ids, as text.
+        first: String,
+    },
     /// A run option (`jobs`, `shard`) is invalid.
     #[error("invalid option {option}: {reason}")]
     InvalidOption {

@@ -93,5 +93,7 @@ pub use error::GridError;
 pub use output::{write_atomic, GridOutput};
 pub use parquet_io::FORMAT_KEY;
 pub use run::{parse_shard, run_grid, RunOptions, RunResult, Runner};
-pub use spec::{Axis, AxisKind, AxisValue, GridSpec, RunPoint, SampleSpec, RESERVED_COLUMNS};
-pub use table::{merge, GridRow, GridTable, RunStatus};
+pub use spec::{
+    Axis, AxisKind, AxisValue, GridSpec, RunPoint, SampleSpec, MAX_RUNS, RESERVED_COLUMNS,
+};
+pub use table::{check_complete, merge, GridRow, GridTable, RunStatus};

@@ -190,6 +190,11 @@ pub struct GridSpec {
 }
 
 const TOP_KEYS: &str = "base, base_config, axis, sample";
+/// Largest number of runs of one grid file. Every point's configuration is built and checked
+/// before the first run (≈ 0.1 ms and a few kB each), and a track takes ≈ 0.2 s: 10⁶ runs are
+/// ≈ 2 CPU-days. Larger studies are split into several grid files (or `--shard`ed runs of one).
+pub const MAX_RUNS: u64 = 1_000_000;
+
 const AXIS_KEYS: &str = "key, values, logspace, linspace, zip";
 const SAMPLE_KEYS: &str = "ages_gyr, columns";
 
@@ -284,6 +289,13 @@ impl GridSpec {
                 .ok_or_else(|| GridError::TooManyRuns {
                     origin: origin.to_string(),
                 })?;
+        }
+        if n_runs > MAX_RUNS {
+            return Err(GridError::GridTooLarge {
+                origin: origin.to_string(),
+                runs: n_runs,
+                limit: MAX_RUNS,
+            });
         }
 
         let sample = match doc.get("sample") {

@@ -197,7 +197,7 @@ impl GridTable {
     }
 
     /// Groups rows by run id (input order kept within a run).
-    pub(crate) fn by_run(&self) -> BTreeMap<u64, Vec<GridRow>> {
+    pub fn by_run(&self) -> BTreeMap<u64, Vec<GridRow>> {
         let mut m: BTreeMap<u64, Vec<GridRow>> = BTreeMap::new();
         for r in &self.rows {
             m.entry(r.run_id).or_default().push(r.clone());
@@ -324,4 +324,25 @@ pub fn merge(shards: &[GridTable]) -> Result<GridTable, GridError> {
     }
     out.sort();
     Ok(out)
+}
+
+/// Checks that a (merged) table holds every run of its grid: run ids `0..expected_runs`, or,
+/// when the grid's size is not known, every id up to the largest present. A gap means a
+/// shard (or part of one) is missing ([`GridError::IncompleteMerge`]).
+pub fn check_complete(table: &GridTable, expected_runs: Option<u64>) -> Result<(), GridError> {
+    let present: std::collections::BTreeSet<u64> = table.rows.iter().map(|r| r.run_id).collect();
+    let expected = match expected_runs {
+        Some(n) => n,
+        None => present.last().map_or(0, |m| m + 1),
+    };
+    let missing: Vec<u64> = (0..expected).filter(|id| !present.contains(id)).collect();
+    if missing.is_empty() {
+        return Ok(());
+    }
+    let first: Vec<String> = missing.iter().take(8).map(u64::to_string).collect();
+    Err(GridError::IncompleteMerge {
+        expected,
+        missing: missing.len() as u64,
+        first: first.join(", "),
+    })
 }

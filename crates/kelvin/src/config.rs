@@ -52,6 +52,14 @@ pub enum ConfigError {
         /// Every valid key of the section.
         valid: Vec<String>,
     },
+    /// Several unknown sections or keys, all reported at once.
+    #[error("{origin}: {} unknown sections or keys:{}", .errors.len(), list_errors(.errors))]
+    Several {
+        /// File name.
+        origin: String,
+        /// Each problem (an `UnknownSection` or `UnknownKey`).
+        errors: Vec<ConfigError>,
+    },
     /// A value outside its allowed range, or keys that contradict each other.
     #[error("invalid [{section}] {key} = {value}: {reason}")]
     Invalid {
@@ -64,6 +72,10 @@ pub enum ConfigError {
         /// What is allowed.
         reason: String,
     },
+}
+
+fn list_errors(errors: &[ConfigError]) -> String {
+    errors.iter().map(|e| format!("\n  - {e}")).collect()
 }
 
 fn key_hint(s: &Option<String>, valid: &[String]) -> String {
@@ -169,7 +181,7 @@ impl Documented for PlanetConfig {
         FieldDoc {
             key: "f_env",
             unit: "",
-            doc: "initial envelope mass fraction M_env/M_p, 0 < f_env < 1 (required)",
+            doc: "initial envelope mass fraction M_env/M_p, 1e-8 <= f_env < 1 (required)",
         },
         FieldDoc {
             key: "core",
@@ -330,9 +342,10 @@ pub struct RunConfig {
     pub age_gyr: f64,
     /// Photo-evaporative mass loss on or off.
     pub mass_loss: bool,
-    /// Output directory (created; must not hold a previous run unless `overwrite`).
+    /// Output directory (created when the run ends; must not hold a previous run unless
+    /// `overwrite`).
     pub out: PathBuf,
-    /// Replace the files of a previous run in `out`.
+    /// Replace a previous run in `out` (off: such a run is refused before any work).
     pub overwrite: bool,
 }
 
@@ -342,7 +355,7 @@ impl Default for RunConfig {
             age_gyr: 10.0,
             mass_loss: true,
             out: PathBuf::from("runs/kelvin"),
-            overwrite: true,
+            overwrite: false,
         }
     }
 }
@@ -368,7 +381,7 @@ impl Documented for RunConfig {
         FieldDoc {
             key: "overwrite",
             unit: "bool",
-            doc: "replace the files of an earlier run in the same directory",
+            doc: "replace an earlier run in `out` (as --overwrite; off: refused before any work)",
         },
     ];
 }
@@ -580,21 +593,24 @@ impl Config {
     }
 }
 
-/// Refuses sections and keys that no struct declares, naming the nearest valid one.
+/// Refuses sections and keys that no struct declares, naming the nearest valid one; every
+/// unknown name of the file is reported at once.
 fn check_keys(table: &toml::Table, origin: &str) -> Result<(), ConfigError> {
     let secs = sections();
+    let mut errors = Vec::new();
     for (name, v) in table {
         let Some((_, fields)) = secs.iter().find(|(s, _)| s == name) else {
-            return Err(ConfigError::UnknownSection {
+            errors.push(ConfigError::UnknownSection {
                 origin: origin.into(),
                 section: name.clone(),
                 suggestion: nearest(name, secs.iter().map(|(s, _)| *s)).map(str::to_string),
             });
+            continue;
         };
         if let toml::Value::Table(t) = v {
             for key in t.keys() {
                 if !fields.iter().any(|f| f.key == key) {
-                    return Err(ConfigError::UnknownKey {
+                    errors.push(ConfigError::UnknownKey {
                         origin: origin.into(),
                         section: name.clone(),
                         key: key.clone(),
@@ -605,7 +621,14 @@ fn check_keys(table: &toml::Table, origin: &str) -> Result<(), ConfigError> {
             }
         }
     }
-    Ok(())
+    match errors.len() {
+        0 => Ok(()),
+        1 => Err(errors.remove(0)),
+        _ => Err(ConfigError::Several {
+            origin: origin.into(),
+            errors,
+        }),
+    }
 }
 
 /// Every key of every section with unit, default and meaning, as commented TOML.

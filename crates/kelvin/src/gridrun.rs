@@ -42,7 +42,21 @@ pub fn point_config(point: &RunPoint) -> Result<Config, String> {
 /// Checks every point's configuration before anything runs.
 pub fn validate_spec(spec: &GridSpec) -> Result<(), kelvin_grid::GridError> {
     spec.validate_keys(&validate_key)?;
-    spec.validate_configs(&|p| point_config(p).map(|_| ()))?;
+    spec.validate_configs(&|p| {
+        let cfg = point_config(p)?;
+        match p
+            .ages_gyr
+            .iter()
+            .find(|&&a| a > cfg.run.age_gyr * (1.0 + 1e-12))
+        {
+            Some(a) => Err(format!(
+                "sample age {a} Gyr is past the run's end, run.age_gyr = {} Gyr (raise \
+                 run.age_gyr or drop the age)",
+                cfg.run.age_gyr
+            )),
+            None => Ok(()),
+        }
+    })?;
     let known: Vec<&str> = crate::run::HISTORY_COLUMNS.to_vec();
     for c in &spec.sample().columns {
         if !known.contains(&c.as_str()) {
@@ -119,6 +133,11 @@ pub fn run_point(point: &RunPoint, tables: &SharedTables) -> Result<RunResult, S
     let cfg = point_config(point)?;
     let mut s = Sampler::new(point.ages_gyr.iter().map(|a| a * 1.0e9).collect());
     let summary = evolve_in_memory(&cfg, tables, &mut s).map_err(|e| e.to_string())?;
+    if summary.steps == 0 {
+        // Stopped before its first step (no bound initial model, outside the tables): no
+        // result, so a failed point with the reason, not an `ok` row of empty cells.
+        return Err(crate::run::RunError::NotEvolved { stop: summary.stop }.to_string());
+    }
     let mut samples = Vec::new();
     for (i, age_gyr) in point.ages_gyr.iter().enumerate() {
         let Some(all) = s.values_at(i) else {

@@ -10,7 +10,9 @@ pub mod experiments;
 pub mod gridrun;
 pub mod io;
 pub mod physics;
+pub mod reference;
 pub mod run;
+pub mod rundir;
 mod suggest;
 
 pub use kelvin_api::{constants, Composition, Eos, EosState, Opacity};

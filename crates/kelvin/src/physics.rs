@@ -152,12 +152,12 @@ pub fn validate(cfg: &Config) -> Result<(), ConfigError> {
         value: "(unset)".into(),
         reason: "the envelope mass fraction is required".into(),
     })?;
-    if !(f.is_finite() && f > 0.0 && f < 1.0) {
+    if !(f.is_finite() && (1e-8..1.0).contains(&f)) {
         return Err(invalid(
             "planet",
             "f_env",
             f,
-            "must lie strictly between 0 and 1 (M_env / M_p)",
+            "must lie in [1e-8, 1) (M_env / M_p; thinner envelopes are a bare core)",
         ));
     }
     match (p.a_au, p.flux_fearth) {

@@ -4,6 +4,7 @@
 use crate::config::Config;
 use crate::io::{profiles_index, write_atomic, Cell, OutputError, Table};
 use crate::physics::{build_run, BuildError, SharedTables};
+use crate::rundir::StagedRunDir;
 use kelvin_api::constants::M_EARTH_CGS;
 use kelvin_engine::{HistoryRow, Observer, Profile, RunSummary};
 use std::path::Path;
@@ -19,12 +20,49 @@ pub enum RunError {
     /// The engine refused to start (nothing was written).
     #[error("engine: {0}")]
     Engine(#[from] kelvin_engine::EngineError),
-    /// Output could not be written.
+    /// Output could not be written (the target was left as it was).
     #[error(transparent)]
     Output(#[from] OutputError),
-    /// The run directory exists and holds an earlier run.
-    #[error("{0} already holds a run (history.data); set run.overwrite = true or choose another directory")]
-    Exists(String),
+    /// The run directory cannot be used (it holds another run, another process writes it, …).
+    #[error(transparent)]
+    RunDir(#[from] crate::rundir::RunDirError),
+    /// The run stopped before its first step: nothing was written.
+    #[error("the run did not evolve ({}): {}; nothing was written", .stop.label(), describe_stop(.stop))]
+    NotEvolved {
+        /// Why it stopped.
+        stop: kelvin_engine::StopReason,
+    },
+}
+
+/// A sentence on why a run stopped, for messages.
+pub fn describe_stop(stop: &kelvin_engine::StopReason) -> String {
+    use kelvin_engine::{StopReason as S, UnboundReason as U};
+    match stop {
+        S::MaxAge => "the requested age was reached".into(),
+        S::MaxSteps => "the step limit controls.max_steps was reached".into(),
+        S::EnvelopeStripped { age_yr } => format!("envelope stripped at {age_yr:.4e} yr"),
+        S::EnvelopeUnbound { age_yr, reason } => {
+            let why = match reason {
+                U::NoStaticModel => {
+                    "no bound static envelope exists for this planet at its irradiation"
+                }
+                U::BeyondHillRadius => "the radius exceeded the Hill-radius limit",
+                U::RocheLobeOverflow => "the escape model reported Roche-lobe overflow",
+                U::BeyondBondiRadius => "the radius exceeded the Bondi-radius limit (boil-off)",
+                _ => "the envelope is not bound",
+            };
+            format!("{why} (age {age_yr:.4e} yr)")
+        }
+        S::OutsideMicrophysicsDomain { age_yr, detail } => {
+            format!("outside the microphysics tables at age {age_yr:.4e} yr: {detail}")
+        }
+        S::NumericalFailure {
+            age_yr,
+            dt_yr,
+            reason,
+        } => format!("numerical failure at age {age_yr:.4e} yr (dt {dt_yr:.3e} yr): {reason}"),
+        _ => format!("{stop:?}"),
+    }
 }
 
 /// History column names, in output order (MESA names where they overlap).
@@ -293,27 +331,55 @@ pub fn evolve_in_memory(
 
 /// Runs one evolution and writes its run directory `cfg.run.out`.
 ///
-/// The configuration is validated and the physics assembled before the directory is touched:
-/// bad input writes nothing.
+/// The configuration is validated, the physics assembled and the run directory checked and
+/// locked before the evolution starts: bad input writes nothing. The files are written into a
+/// staging directory beside the target and moved into place at the end
+/// ([`crate::rundir`]): a failed or interrupted run leaves the target as it was. A run that
+/// stops before its first step writes nothing and is an error ([`RunError::NotEvolved`]).
 pub fn evolve_to_dir(
     cfg: &Config,
     tables: &SharedTables,
     progress: Option<&dyn Fn(&HistoryRow)>,
 ) -> Result<RunOutput, RunError> {
     let setup = build_run(cfg, tables)?;
-    let out = &cfg.run.out;
-    if out.join("history.data").exists() && !cfg.run.overwrite {
-        return Err(RunError::Exists(out.display().to_string()));
-    }
+    let staged = StagedRunDir::begin(&cfg.run.out, cfg.run.overwrite)?;
     let mut col = Collector::new(cfg.run.age_gyr * 1.0e9, progress);
-    let summary = kelvin_engine::evolve(&setup.spec, &setup.physics, &setup.controls, &mut col)?;
-    write_run_dir(out, cfg, tables, &col.rows, &col.profiles, &summary)
+    let summary =
+        match kelvin_engine::evolve(&setup.spec, &setup.physics, &setup.controls, &mut col) {
+            Ok(s) => s,
+            Err(e) => {
+                staged.abandon();
+                return Err(e.into());
+            }
+        };
+    finish_run_dir(staged, cfg, tables, &col.rows, &col.profiles, &summary)
 }
 
-fn io_err(path: &Path) -> impl Fn(std::io::Error) -> OutputError + '_ {
-    move |source| OutputError::Io {
-        path: path.to_path_buf(),
-        source,
+/// Writes a finished run into its staging directory and moves it into place; a run without
+/// a step is abandoned.
+fn finish_run_dir(
+    staged: StagedRunDir,
+    cfg: &Config,
+    tables: &SharedTables,
+    rows: &[HistoryRow],
+    profiles: &[Profile],
+    summary: &RunSummary,
+) -> Result<RunOutput, RunError> {
+    if summary.steps == 0 {
+        staged.abandon();
+        return Err(RunError::NotEvolved {
+            stop: summary.stop.clone(),
+        });
+    }
+    match write_run_dir(staged.path(), cfg, tables, rows, profiles, summary) {
+        Ok(out) => {
+            staged.commit()?;
+            Ok(out)
+        }
+        Err(e) => {
+            staged.abandon();
+            Err(e)
+        }
     }
 }
 
@@ -325,16 +391,6 @@ fn write_run_dir(
     profiles: &[Profile],
     summary: &RunSummary,
 ) -> Result<RunOutput, RunError> {
-    std::fs::create_dir_all(out).map_err(io_err(out))?;
-    // Remove profiles of an earlier run in the same directory.
-    if let Ok(rd) = std::fs::read_dir(out) {
-        for e in rd.flatten() {
-            let name = e.file_name().to_string_lossy().to_string();
-            if name.starts_with("profile") && name.ends_with(".data") {
-                let _ = std::fs::remove_file(e.path());
-            }
-        }
-    }
     let mut head = header(cfg, tables);
     head.push(("stop_reason".into(), Cell::S(summary.stop.label().into())));
     let history = Table {

@@ -29,6 +29,7 @@ use super::tables::{percentile, read_numeric_csv};
 use crate::config::{Config, CoreChoice};
 use crate::gridrun::Sampler;
 use crate::physics::SharedTables;
+use crate::reference::ReferenceSource;
 use crate::run::evolve_in_memory;
 use kelvin_api::constants::{M_EARTH_CGS, M_JUPITER_CGS};
 use std::fmt::Write as _;
@@ -64,13 +65,19 @@ pub struct Table1Cell {
 /// Reads the Table 1 CSV ([`TABLE1_HEADER`]); lines starting with `#` are comments.
 /// Malformed input is refused with the 1-based line named.
 pub fn read_table1(path: &Path) -> Result<Vec<Table1Cell>, ReproduceError> {
+    read_table1_from(&ReferenceSource::File(path.to_path_buf()))
+}
+
+/// Reads the Table 1 CSV from a file or the embedded copy (see [`read_table1`]).
+pub fn read_table1_from(source: &ReferenceSource) -> Result<Vec<Table1Cell>, ReproduceError> {
+    let path = source.label();
     let bad = |line: usize, reason: String| ReproduceError::Reference {
-        path: path.to_path_buf(),
+        path: path.clone(),
         line,
         reason,
     };
     let mut cells = Vec::new();
-    for (line, v) in read_numeric_csv(path, TABLE1_HEADER)? {
+    for (line, v) in read_numeric_csv(source, TABLE1_HEADER)? {
         let [age_gyr, a_au, core_mass_mearth, mass_mjup, radius_rearth] = v[..] else {
             return Err(bad(line, format!("expected 5 columns, got {}", v.len())));
         };
@@ -610,13 +617,13 @@ pub fn write_outputs(
 
 /// Runs CR16 Table 1 against the reference CSV and writes the outputs to `out`.
 pub fn reproduce_table1(
-    reference: &Path,
+    reference: &ReferenceSource,
     base: &Config,
     out: &Path,
     jobs: usize,
     progress: bool,
 ) -> Result<Table1Outcome, ReproduceError> {
-    let cells = read_table1(reference)?;
+    let cells = read_table1_from(reference)?;
     let ages = ages_of(&cells);
     let tracks = tracks_of(&cells);
     let t0 = std::time::Instant::now();

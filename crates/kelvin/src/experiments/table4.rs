@@ -2,13 +2,14 @@
 //! kelvin's own radii over the paper's validity range, and compare the coefficients.
 
 use super::fit::{
-    comparison_markdown, fit, predict_radius_rearth, read_table4, CoreKindForFit, FitResult,
+    comparison_markdown, fit, parse_table4, predict_radius_rearth, CoreKindForFit, FitResult,
     FitSample,
 };
 use super::tables::ReproduceError;
 use crate::config::{Config, CoreChoice};
 use crate::gridrun::Sampler;
 use crate::physics::SharedTables;
+use crate::reference::ReferenceSource;
 use crate::run::evolve_in_memory;
 use std::fmt::Write as _;
 use std::path::Path;
@@ -41,15 +42,16 @@ pub struct Table4Outcome {
 /// figure of kelvin's radii against the paper's fit.
 pub fn reproduce_table4(
     core: CoreChoice,
-    reference: &Path,
+    reference: &ReferenceSource,
     base: &Config,
     out: &Path,
     jobs: usize,
     progress: bool,
 ) -> Result<Table4Outcome, ReproduceError> {
+    let ref_label = reference.label();
     let (paper_rocky, paper_icerock) =
-        read_table4(reference).map_err(|e| ReproduceError::Reference {
-            path: reference.to_path_buf(),
+        parse_table4(&reference.text()?, &ref_label).map_err(|e| ReproduceError::Reference {
+            path: ref_label.clone(),
             line: 0,
             reason: e.to_string(),
         })?;
@@ -119,7 +121,7 @@ pub fn reproduce_table4(
         .filter(|t| t.3.last().is_some_and(|r| r.is_some()))
         .count();
     let result = fit(&samples).map_err(|e| ReproduceError::Reference {
-        path: reference.to_path_buf(),
+        path: ref_label.clone(),
         line: 0,
         reason: format!("refit failed: {e}"),
     })?;

@@ -3,6 +3,7 @@
 
 use crate::config::{Config, CoreChoice};
 use crate::physics::SharedTables;
+use crate::reference::ReferenceSource;
 use crate::run::evolve_in_memory;
 use kelvin_engine::NullObserver;
 use std::fmt::Write as _;
@@ -62,13 +63,11 @@ pub struct RadiusCell {
 /// first other line must equal `header`, every row holds as many numbers as the header names.
 /// Returns (1-based line, values) per row; malformed input is refused with the line named.
 pub(crate) fn read_numeric_csv(
-    path: &Path,
+    source: &ReferenceSource,
     header: &str,
 ) -> Result<Vec<(usize, Vec<f64>)>, ReproduceError> {
-    let text = std::fs::read_to_string(path).map_err(|source| ReproduceError::Io {
-        path: path.to_path_buf(),
-        source,
-    })?;
+    let text = source.text()?;
+    let path = source.label();
     let bad = |line: usize, reason: String| ReproduceError::Reference {
         path: path.to_path_buf(),
         line,
@@ -113,10 +112,15 @@ pub(crate) fn read_numeric_csv(
     Ok(rows)
 }
 
-/// Reads a Table 2/3 CSV (`flux_fearth,mass_mearth,f_env,radius_rearth`).
+/// Reads a Table 2/3 CSV file (`flux_fearth,mass_mearth,f_env,radius_rearth`).
 pub fn read_radius_table(path: &Path) -> Result<Vec<RadiusCell>, ReproduceError> {
+    read_radius_table_from(&ReferenceSource::File(path.to_path_buf()))
+}
+
+/// Reads a Table 2/3 CSV from a file or the embedded copy (see [`read_radius_table`]).
+pub fn read_radius_table_from(source: &ReferenceSource) -> Result<Vec<RadiusCell>, ReproduceError> {
     Ok(
-        read_numeric_csv(path, "flux_fearth,mass_mearth,f_env,radius_rearth")?
+        read_numeric_csv(source, "flux_fearth,mass_mearth,f_env,radius_rearth")?
             .into_iter()
             .map(|(_, v)| RadiusCell {
                 flux_fearth: v[0],
