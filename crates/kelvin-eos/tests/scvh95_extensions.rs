@@ -55,7 +55,7 @@ fn sweep_edge_states_are_covered_and_flagged() {
 #[test]
 fn cold_dense_template_extrapolation_reproduces_a_tabulated_row() {
     for name in ["H_TAB_I.A", "HE_TAB_I.A"] {
-        let raw = scvh95_support::shared_table(name);
+        let raw = scvh95_support::reference_table(name);
         let row = |lt: f64, lp: f64| {
             let iso = raw
                 .isotherms

@@ -93,7 +93,7 @@ fn cp_peaks_at_h2_dissociation() {
 /// 1660–3500 K, where it rises from 0.05 % to 94 %.
 #[test]
 fn ideal_dissociation_matches_the_table_at_its_edge() {
-    let raw = shared_table("H_TAB_I.A");
+    let raw = reference_table("H_TAB_I.A");
     for iso in raw
         .isotherms
         .iter()
@@ -176,7 +176,7 @@ fn ppt_uses_the_phase_table_on_each_side_of_the_transition() {
         y: 0.0,
         z: 0.0,
     };
-    let crit = parse_rho_crit("RHO_CRIT", &shared_text("RHO_CRIT")).unwrap();
+    let crit = parse_rho_crit("RHO_CRIT", &reference_text("RHO_CRIT")).unwrap();
     let c = crit
         .iter()
         .find(|c| (c.log10_t - 3.78).abs() < 1e-9)
@@ -198,7 +198,7 @@ fn ppt_uses_the_phase_table_on_each_side_of_the_transition() {
     assert!((l2 - c.log10_rho_2).abs() < 0.01);
     // nodes of the phase tables
     for (name, lp) in [("H_TAB_P1.A", 12.2), ("H_TAB_P2.A", 12.35)] {
-        let raw = shared_table(name);
+        let raw = reference_table(name);
         let iso = raw
             .isotherms
             .iter()

@@ -130,12 +130,12 @@ proptest! {
 
 /// Interior of the table region for the CR16 mixture evaluates everywhere: every point of a
 /// 0.013 × 0.037-dex lattice over log T 2.3–4.5, log P 4.7 up to 0.05 dex below the lower of
-/// the two bounding isotherms' last pressure (read from the shared H table) succeeds — except
+/// the two bounding isotherms' last pressure (read from the H table file) succeeds — except
 /// the isotherm cells around the PPT critical point (log T 4.10–4.26), where the phase-1 table
 /// itself lists ∇_ad < 0 (e.g. −0.20 at log T 4.18, log P 11.75) and such states are refused.
 #[test]
 fn table_interior_has_no_holes() {
-    let raw = scvh95_support::shared_table("H_TAB_I.A");
+    let raw = scvh95_support::reference_table("H_TAB_I.A");
     let c = Composition::cr16();
     let mut n = 0;
     for w in raw.isotherms.windows(2) {

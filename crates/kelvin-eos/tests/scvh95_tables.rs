@@ -1,6 +1,7 @@
 #![allow(clippy::unwrap_used, clippy::expect_used, clippy::panic)]
 //! Table-point tests: pure-H (X = 1) and pure-He (Y = 1) evaluations reproduce the SCvH95
-//! entries read independently from ../shared/data/eos/scvh.
+//! entries read independently from the files in data/scvh95/ (checked against their
+//! SHA-256 by `scvh95_support`).
 
 mod scvh95_support;
 use kelvin_api::{Composition, Eos};
@@ -28,7 +29,7 @@ fn pure_he() -> Composition {
 /// log U to the tables' printed precision (half a unit of the 4th decimal: 5e-5, plus 1e-9
 /// for round-off), for every node the interpolant covers.
 fn check_nodes(eos: &Scvh95, comp: &Composition, table: &str) {
-    let raw = shared_table(table);
+    let raw = reference_table(table);
     let (mut n, mut covered, mut worst) = (0usize, 0usize, [0f64; 3]);
     for iso in &raw.isotherms {
         for r in &iso.rows {
@@ -86,7 +87,7 @@ fn pure_helium_reproduces_he_tab_i_nodes() {
 fn grad_ad_from_entropy_derivatives_matches_the_grad_ad_column() {
     let eos = Scvh95::new().unwrap();
     for (table, comp) in [("HE_TAB_I.A", pure_he()), ("H_TAB_I.A", pure_h())] {
-        let raw = shared_table(table);
+        let raw = reference_table(table);
         let (mut n, mut bad, mut worst) = (0, 0, 0f64);
         for iso in &raw.isotherms {
             for r in &iso.rows {
@@ -130,7 +131,7 @@ fn grad_ad_from_entropy_derivatives_matches_the_grad_ad_column() {
 #[test]
 fn midpoints_follow_the_hermite_cubic_of_the_table_entries() {
     let eos = Scvh95::new().unwrap();
-    let raw = shared_table("HE_TAB_I.A");
+    let raw = reference_table("HE_TAB_I.A");
     let mut n = 0;
     for w in raw.isotherms.iter() {
         if w.log10_t < 2.26 {
@@ -176,7 +177,7 @@ fn midpoints_follow_the_hermite_cubic_of_the_table_entries() {
 fn maxwell_relation_holds_at_table_nodes() {
     let eos = Scvh95::new().unwrap();
     for (table, comp) in [("HE_TAB_I.A", pure_he()), ("H_TAB_I.A", pure_h())] {
-        let raw = shared_table(table);
+        let raw = reference_table(table);
         let (mut n, mut worst, mut n_hot, mut bad_hot, mut worst_hot) = (0, 0f64, 0, 0, 0f64);
         for iso in &raw.isotherms {
             for r in &iso.rows {
@@ -210,5 +211,30 @@ fn maxwell_relation_holds_at_table_nodes() {
              worst {worst_hot:.3}"
         );
         assert!(n > 500);
+    }
+}
+
+/// Every file listed in `data/scvh95/SHA256SUMS` (the published files' digests, see the README
+/// there) is present with those bytes, and the list covers the five tables and the README.
+#[test]
+fn reference_files_match_their_recorded_sha256() {
+    let sums = std::fs::read_to_string(format!("{SCVH_DIR}/SHA256SUMS")).unwrap();
+    let names: Vec<&str> = sums
+        .lines()
+        .map(|l| l.split_once("  ").unwrap().1)
+        .collect();
+    assert_eq!(
+        names,
+        [
+            "H_TAB_I.A",
+            "HE_TAB_I.A",
+            "H_TAB_P1.A",
+            "H_TAB_P2.A",
+            "RHO_CRIT",
+            "README.scvh"
+        ]
+    );
+    for name in names {
+        assert!(!reference_text(name).is_empty(), "{name}");
     }
 }

@@ -1,22 +1,47 @@
 #![allow(dead_code, clippy::unwrap_used, clippy::expect_used, clippy::panic)]
-//! Shared helpers for the SCvH95 integration tests: the reference tables from ../shared
-//! (a missing file fails the test loudly).
+//! Shared helpers for the SCvH95 integration tests: the reference tables read from the
+//! project's copies in `data/scvh95/` (byte copies of the published files, provenance in its
+//! README), each checked against its SHA-256 in `data/scvh95/SHA256SUMS` before use; a missing
+//! or changed file fails the test loudly.
 
 use kelvin_eos::scvh95::{parse_table, RawTable};
+use sha2::{Digest, Sha256};
 
-/// The shared SCvH directory.
-pub const SHARED_SCVH: &str = concat!(env!("CARGO_MANIFEST_DIR"), "/../../../shared/data/eos/scvh");
+/// The directory of the SCvH95 files (the same bytes the library embeds).
+pub const SCVH_DIR: &str = concat!(env!("CARGO_MANIFEST_DIR"), "/data/scvh95");
 
-/// A shared SCvH file as text.
-pub fn shared_text(name: &str) -> String {
-    let path = format!("{SHARED_SCVH}/{name}");
-    std::fs::read_to_string(&path)
-        .unwrap_or_else(|e| panic!("reference table {path} is missing or unreadable: {e}"))
+/// The SHA-256 recorded for `name` in `data/scvh95/SHA256SUMS`.
+pub fn recorded_sha256(name: &str) -> String {
+    let path = format!("{SCVH_DIR}/SHA256SUMS");
+    let sums = std::fs::read_to_string(&path)
+        .unwrap_or_else(|e| panic!("{path} is missing or unreadable: {e}"));
+    sums.lines()
+        .filter_map(|l| l.split_once("  "))
+        .find(|(_, f)| *f == name)
+        .map(|(sum, _)| sum.to_string())
+        .unwrap_or_else(|| panic!("{name} is not listed in {path}"))
 }
 
-/// A shared SCvH table, parsed.
-pub fn shared_table(name: &str) -> RawTable {
-    parse_table(name, &shared_text(name)).unwrap()
+/// An SCvH95 file as text, after checking its bytes against the recorded SHA-256.
+pub fn reference_text(name: &str) -> String {
+    let path = format!("{SCVH_DIR}/{name}");
+    let bytes = std::fs::read(&path)
+        .unwrap_or_else(|e| panic!("reference table {path} is missing or unreadable: {e}"));
+    let got: String = Sha256::digest(&bytes)
+        .iter()
+        .map(|b| format!("{b:02x}"))
+        .collect();
+    assert_eq!(
+        got,
+        recorded_sha256(name),
+        "{path} differs from the SHA-256 recorded in SHA256SUMS (the published file's)"
+    );
+    String::from_utf8(bytes).unwrap_or_else(|e| panic!("{path} is not text: {e}"))
+}
+
+/// An SCvH95 table, parsed from the checked file.
+pub fn reference_table(name: &str) -> RawTable {
+    parse_table(name, &reference_text(name)).unwrap()
 }
 
 /// Central-difference check of the exact partials of ln ρ, s, u and ∇_ad at state `s` from
