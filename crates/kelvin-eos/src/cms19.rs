@@ -21,6 +21,13 @@
 //! All logarithms base 10. Converted to cgs: 1 GPa = 10¹⁰ dyn cm⁻², 1 MJ kg⁻¹ = 10¹⁰ erg g⁻¹,
 //! 1 MJ kg⁻¹ K⁻¹ = 10¹⁰ erg g⁻¹ K⁻¹.
 //!
+//! [`Cms19Grid::parse`] also accepts a rectangular **sub-grid** of the published one in the same
+//! format: consecutive isotherms of the published grid, each with the same consecutive run of
+//! published pressures (for instance the test slices in `tests/data/cms19_slice/`, cut from the
+//! published files line by line). The published files themselves are the full grid, which
+//! loading with checksum verification (the default) guarantees; with verification off a
+//! sub-grid loads too, and points outside it are [`EosError::OutOfDomain`] naming its range.
+//!
 //! # Missing / unphysical entries
 //! The tables are rectangular and the READMEs warn that some entries are unphysical: those at
 //! log₁₀ ρ < −8 in the (T, P) tables, and those in the solid phase or beyond the first-order
@@ -69,9 +76,9 @@ use thiserror::Error;
 
 /// The environment variable naming the data directory (holding the tables or a `cms19/` folder).
 pub const KELVIN_DATA_ENV: &str = "KELVIN_DATA";
-/// Number of isotherms per table (README_DirEOS2019).
+/// Number of isotherms per published table (README_DirEOS2019).
 pub const N_T: usize = 121;
-/// Number of pressures per isotherm (README_DirEOS2019).
+/// Number of pressures per isotherm of a published table (README_DirEOS2019).
 pub const N_P: usize = 441;
 /// Number of columns per row.
 pub const N_COLUMNS: usize = 10;
@@ -143,7 +150,8 @@ impl Cms19File {
         }
     }
 
-    /// SHA-256 (lower-case hex) of the published v1 file (the copy in `shared/data/eos/cms19`).
+    /// SHA-256 (lower-case hex) of the published v1 file (also recorded in
+    /// `tests/data/cms19_slice/README.md`).
     pub const fn sha256_v1(self) -> &'static str {
         match self {
             Cms19File::H => "0215333ff5d727e9059dc474ef2b615e3dee62af5a16a2dab037ee181a2ff892",
@@ -205,7 +213,8 @@ impl Cms19Table {
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
 pub struct Cms19Options {
     /// Compare each file's size and SHA-256 with the published v1 file (default true). Turn off
-    /// only to read a later version of the tables; the checksums are still recorded.
+    /// only to read a later version of the tables or a sub-grid of them (module docs); the
+    /// checksums are still recorded.
     pub verify_checksums: bool,
     /// Count the metals Z as helium, Y_eff = Y + Z (default true, as MESA does with SCvH;
     /// DESIGN §3). When false, a composition with Z > 0 is an error.
@@ -334,10 +343,18 @@ impl From<Cms19Error> for EosError {
 
 /// One parsed (log T, log P) table with its interpolants.
 ///
-/// Grid axes: x = ln T \[K\] (121 points), y = ln P \[dyn cm⁻²\] (441 points).
+/// Grid axes: x = ln T \[K\] (121 points for a published file), y = ln P \[dyn cm⁻²\] (441
+/// points); a sub-grid has fewer (module docs).
 #[derive(Debug, Clone)]
 pub struct Cms19Grid {
     name: String,
+    /// Index in the published grid of the first isotherm (log T = 2 + 0.05 i) and first
+    /// pressure (log P \[GPa\] = −9 + 0.05 j).
+    i_t0: usize,
+    i_p0: usize,
+    /// Number of isotherms and of pressures per isotherm.
+    n_t: usize,
+    n_p: usize,
     /// The rows as printed (log₁₀ units of the file), isotherm-major.
     rows: Vec<[f64; N_COLUMNS]>,
     /// Per node: true when the node is treated as missing (see the module docs).
@@ -361,9 +378,9 @@ pub struct Cms19Point {
 /// Why a table could not give a value.
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
 enum Miss {
-    /// log T outside \[2, 8\].
+    /// log T outside the table (\[2, 8\] for a published file).
     TRange,
-    /// log P outside \[−9, 13\] GPa.
+    /// log P outside the table (\[−9, 13\] GPa for a published file).
     PRange,
     /// A corner of the cell is a missing/unphysical node.
     Masked,
@@ -377,14 +394,19 @@ fn parse_err(file: &str, line: usize, reason: String) -> Cms19Error {
     }
 }
 
-/// The grid value of log₁₀ T at isotherm `i`.
+/// Grid steps per dex (1 / 0.05) of both axes.
+const STEPS_PER_DEX: f64 = 20.0;
+
+/// The grid value of log₁₀ T at isotherm `i`, computed as (40 + i)/20: an exact numerator and
+/// one rounding, so that it is the double nearest the printed value (2 + 0.05 i can be an ulp
+/// off, which would put a node on a sub-grid's edge outside its table).
 fn grid_log10_t(i: usize) -> f64 {
-    LOG10_T_MIN + D_LOG10_T * i as f64
+    (LOG10_T_MIN * STEPS_PER_DEX + i as f64) / STEPS_PER_DEX
 }
 
-/// The grid value of log₁₀ P \[GPa\] at pressure index `j`.
+/// The grid value of log₁₀ P \[GPa\] at pressure index `j`, (−180 + j)/20 (as for T).
 fn grid_log10_p_gpa(j: usize) -> f64 {
-    LOG10_P_GPA_MIN + D_LOG10_P * j as f64
+    (LOG10_P_GPA_MIN * STEPS_PER_DEX + j as f64) / STEPS_PER_DEX
 }
 
 /// e^q with partials.
@@ -410,33 +432,49 @@ fn uniform_slopes(f: &[f64], h: f64) -> Vec<f64> {
     kelvin_api::math::node_slopes(&x, f)
 }
 
-/// Slopes along T (∂/∂ln T at fixed P) of an isotherm-major field.
-fn slopes_along_t(f: &[f64], h: f64) -> Vec<f64> {
+/// Slopes along T (∂/∂ln T at fixed P) of an isotherm-major field with `n_p` pressures.
+fn slopes_along_t(f: &[f64], n_p: usize, h: f64) -> Vec<f64> {
+    let n_t = f.len() / n_p;
     let mut out = vec![f64::NAN; f.len()];
-    for j in 0..N_P {
-        let col: Vec<f64> = (0..N_T).map(|i| f[i * N_P + j]).collect();
+    for j in 0..n_p {
+        let col: Vec<f64> = (0..n_t).map(|i| f[i * n_p + j]).collect();
         for (i, v) in uniform_slopes(&col, h).into_iter().enumerate() {
-            out[i * N_P + j] = v;
+            out[i * n_p + j] = v;
         }
     }
     out
 }
 
-/// Slopes along P (∂/∂ln P at fixed T) of an isotherm-major field.
-fn slopes_along_p(f: &[f64], h: f64) -> Vec<f64> {
-    f.chunks(N_P)
+/// Slopes along P (∂/∂ln P at fixed T) of an isotherm-major field with `n_p` pressures.
+fn slopes_along_p(f: &[f64], n_p: usize, h: f64) -> Vec<f64> {
+    f.chunks(n_p)
         .flat_map(|row| uniform_slopes(row, h))
         .collect()
+}
+
+/// The index of `v` in the published grid `min + step i` (i < n), if `v` is on it.
+fn grid_index(v: f64, min: f64, step: f64, n: usize) -> Option<usize> {
+    let i = ((v - min) / step).round();
+    (i >= 0.0 && i < n as f64 && (v - (min + step * i)).abs() <= GRID_TOL).then_some(i as usize)
 }
 
 impl Cms19Grid {
     /// Parses the text of one (log T, log P) table; `name` is used in error messages.
     ///
-    /// Checks the structure line by line: 121 isotherm headers (`… log T= v`) whose value is
-    /// the grid value, 441 rows of ten numbers under each, log T and log P on the published
-    /// grid. A short file is reported at its last line as truncated.
+    /// Checks the structure line by line: isotherm headers (`… log T= v`) on consecutive
+    /// published isotherms (121 for a published file, from log T = 2), each followed by the same
+    /// number of rows of ten numbers whose log T and log P lie on the published grid, the
+    /// pressures consecutive and starting where the first isotherm's do (441 from log P = −9
+    /// GPa for a published file; fewer for a sub-grid, see the module docs). At least two
+    /// isotherms of two rows. A file ending inside an isotherm is reported at its last line as
+    /// truncated.
     pub fn parse(name: &str, text: &str) -> Result<Self, Cms19Error> {
-        let mut rows: Vec<[f64; N_COLUMNS]> = Vec::with_capacity(N_T * N_P);
+        let mut rows: Vec<[f64; N_COLUMNS]> = Vec::new();
+        // Published-grid indices of the first isotherm and the first pressure.
+        let mut i_t0 = 0usize;
+        let mut i_p0 = 0usize;
+        // Rows per isotherm, fixed by the first isotherm.
+        let mut n_p: Option<usize> = None;
         let mut n_blocks = 0usize;
         let mut in_block = 0usize;
         let mut last_line = 0usize;
@@ -451,36 +489,59 @@ impl Cms19Grid {
                 let Some(pos) = rest.find("log T=") else {
                     continue; // column header or comment
                 };
-                if n_blocks > 0 && in_block != N_P {
-                    return Err(parse_err(
-                        name,
-                        lineno,
-                        format!(
-                            "isotherm {n_blocks} has {in_block} rows, expected {N_P} (truncated?)"
-                        ),
-                    ));
-                }
-                if n_blocks == N_T {
-                    return Err(parse_err(
-                        name,
-                        lineno,
-                        format!("more than {N_T} isotherms"),
-                    ));
+                if n_blocks > 0 {
+                    match n_p {
+                        None if in_block == 0 => {
+                            return Err(parse_err(name, lineno, "isotherm 1 has no rows".into()))
+                        }
+                        None => n_p = Some(in_block),
+                        Some(n) if in_block != n => {
+                            return Err(parse_err(
+                                name,
+                                lineno,
+                                format!(
+                                    "isotherm {n_blocks} has {in_block} rows, expected {n} \
+                                     (truncated?)"
+                                ),
+                            ))
+                        }
+                        Some(_) => {}
+                    }
                 }
                 let tok = rest[pos + "log T=".len()..].trim();
                 let v: f64 = tok.parse().map_err(|_| {
                     parse_err(name, lineno, format!("isotherm header: bad log T {tok:?}"))
                 })?;
-                let want = grid_log10_t(n_blocks);
-                if (v - want).abs() > GRID_TOL {
-                    return Err(parse_err(
-                        name,
-                        lineno,
-                        format!(
-                            "isotherm {} has log T = {v}, expected {want:.2}",
-                            n_blocks + 1
-                        ),
-                    ));
+                if n_blocks == 0 {
+                    i_t0 = grid_index(v, LOG10_T_MIN, D_LOG10_T, N_T).ok_or_else(|| {
+                        parse_err(
+                            name,
+                            lineno,
+                            format!(
+                                "isotherm 1 has log T = {v}, not an isotherm of the published \
+                                 grid (2.00 … 8.00, step 0.05)"
+                            ),
+                        )
+                    })?;
+                } else {
+                    if i_t0 + n_blocks == N_T {
+                        return Err(parse_err(
+                            name,
+                            lineno,
+                            format!("more than {N_T} isotherms (beyond log T = 8)"),
+                        ));
+                    }
+                    let want = grid_log10_t(i_t0 + n_blocks);
+                    if (v - want).abs() > GRID_TOL {
+                        return Err(parse_err(
+                            name,
+                            lineno,
+                            format!(
+                                "isotherm {} has log T = {v}, expected {want:.2}",
+                                n_blocks + 1
+                            ),
+                        ));
+                    }
                 }
                 n_blocks += 1;
                 in_block = 0;
@@ -493,11 +554,12 @@ impl Cms19Grid {
                     "data row before the first isotherm header".into(),
                 ));
             }
-            if in_block == N_P {
+            let max_rows = n_p.unwrap_or(N_P - i_p0);
+            if in_block == max_rows {
                 return Err(parse_err(
                     name,
                     lineno,
-                    format!("isotherm {n_blocks} has more than {N_P} rows"),
+                    format!("isotherm {n_blocks} has more than {max_rows} rows"),
                 ));
             }
             let mut r = [0.0; N_COLUMNS];
@@ -526,7 +588,22 @@ impl Cms19Grid {
                     format!("{n} numbers, expected {N_COLUMNS}"),
                 ));
             }
-            let (want_t, want_p) = (grid_log10_t(n_blocks - 1), grid_log10_p_gpa(in_block));
+            if rows.is_empty() {
+                // The first row fixes the first pressure of every isotherm.
+                i_p0 = grid_index(r[1], LOG10_P_GPA_MIN, D_LOG10_P, N_P).ok_or_else(|| {
+                    parse_err(
+                        name,
+                        lineno,
+                        format!(
+                            "log P = {} is not a pressure of the published grid (-9.00 … 13.00 \
+                             GPa, step 0.05)",
+                            r[1]
+                        ),
+                    )
+                })?;
+            }
+            let want_t = grid_log10_t(i_t0 + n_blocks - 1);
+            let want_p = grid_log10_p_gpa(i_p0 + in_block);
             if !((r[0] - want_t).abs() <= GRID_TOL && (r[1] - want_p).abs() <= GRID_TOL) {
                 return Err(parse_err(
                     name,
@@ -541,26 +618,43 @@ impl Cms19Grid {
             rows.push(r);
             in_block += 1;
         }
-        if n_blocks != N_T || in_block != N_P {
+        let n_p = n_p.unwrap_or(in_block);
+        if n_blocks == 0 || in_block != n_p {
             return Err(parse_err(
                 name,
                 last_line,
                 format!(
-                    "file ends in isotherm {n_blocks} of {N_T} after {in_block} of {N_P} rows \
-                     (truncated)"
+                    "file ends in isotherm {n_blocks} after {in_block} of {n_p} rows (truncated)"
                 ),
             ));
         }
-        Self::from_rows(name, rows)
+        if n_blocks < 2 || n_p < 2 {
+            return Err(parse_err(
+                name,
+                last_line,
+                format!(
+                    "{n_blocks} isotherm(s) of {n_p} row(s): a table needs at least 2 of 2 to \
+                     interpolate"
+                ),
+            ));
+        }
+        Self::from_rows(name, rows, (i_t0, i_p0), (n_blocks, n_p))
     }
 
-    /// Builds the interpolants from the rows (already checked to be the 121 × 441 grid).
+    /// Builds the interpolants from the rows (already checked to be the `n_t` × `n_p` block of
+    /// the published grid starting at the published indices `first`).
     ///
     /// Only the primary columns (log ρ, log U, log S) are used. The derivative columns are not:
     /// in the helium table they disagree with the tabulated ρ and S themselves (e.g. at
     /// log T = 3.3, log P = 1 \[GPa\] the printed ∂log ρ/∂log P is 0.158 while the tabulated ρ
     /// gives 0.48 by central difference), and the printed ∇_ad is clipped to \[0.1, 0.5\].
-    fn from_rows(name: &str, rows: Vec<[f64; N_COLUMNS]>) -> Result<Self, Cms19Error> {
+    fn from_rows(
+        name: &str,
+        rows: Vec<[f64; N_COLUMNS]>,
+        first: (usize, usize),
+        shape: (usize, usize),
+    ) -> Result<Self, Cms19Error> {
+        let ((i_t0, i_p0), (n_t, n_p)) = (first, shape);
         let ln10 = std::f64::consts::LN_10;
         let ln_cgs = MJ_KG_IN_ERG_G.ln();
         let n = rows.len();
@@ -577,8 +671,8 @@ impl Cms19Grid {
         // Rules 3–4: χ_ρ ≤ 0 or c_p ≤ 0, judged on the slopes of the tabulated ln ρ and ln s.
         let pre_rho = field(2, 0.0, &masked);
         let pre_s = field(4, ln_cgs, &masked);
-        let d_rho_d_p = slopes_along_p(&pre_rho, h_p);
-        let d_s_d_t = slopes_along_t(&pre_s, h_t);
+        let d_rho_d_p = slopes_along_p(&pre_rho, n_p, h_p);
+        let d_s_d_t = slopes_along_t(&pre_s, n_p, h_t);
         for k in 0..n {
             let stable = d_rho_d_p[k] > 0.0 && d_s_d_t[k] > 0.0;
             if !stable {
@@ -588,8 +682,8 @@ impl Cms19Grid {
         let f_rho = field(2, 0.0, &masked);
         let f_s = field(4, ln_cgs, &masked);
         let f_u = field(3, ln_cgs, &masked);
-        let x: Vec<f64> = (0..N_T).map(|i| grid_log10_t(i) * ln10).collect();
-        let y: Vec<f64> = (0..N_P)
+        let x: Vec<f64> = (i_t0..i_t0 + n_t).map(|i| grid_log10_t(i) * ln10).collect();
+        let y: Vec<f64> = (i_p0..i_p0 + n_p)
             .map(|j| grid_log10_p_gpa(j) * ln10 + GPA_IN_DYN_CM2.ln())
             .collect();
         let grid = |f: Vec<f64>, what: &str| {
@@ -598,6 +692,10 @@ impl Cms19Grid {
         };
         Ok(Self {
             name: name.to_string(),
+            i_t0,
+            i_p0,
+            n_t,
+            n_p,
             ln_rho: grid(f_rho, "ln rho")?,
             ln_s: grid(f_s, "ln s")?,
             ln_u: grid(f_u, "ln u")?,
@@ -611,15 +709,44 @@ impl Cms19Grid {
         &self.name
     }
 
-    /// The row of isotherm `i_t` (0-based, log T = 2 + 0.05 i_t) and pressure `i_p` (0-based,
-    /// log P\[GPa\] = −9 + 0.05 i_p), as printed in the file; `None` outside the grid.
-    pub fn raw_row(&self, i_t: usize, i_p: usize) -> Option<&[f64; N_COLUMNS]> {
-        (i_t < N_T && i_p < N_P).then(|| &self.rows[i_t * N_P + i_p])
+    /// Position in `rows` of the node with published indices (i_t, i_p), if the table has it.
+    fn offset(&self, i_t: usize, i_p: usize) -> Option<usize> {
+        let (it, ip) = (i_t.checked_sub(self.i_t0)?, i_p.checked_sub(self.i_p0)?);
+        (it < self.n_t && ip < self.n_p).then_some(it * self.n_p + ip)
     }
 
-    /// Whether node (i_t, i_p) is treated as missing (module docs, rules 1–4).
+    /// The row of isotherm `i_t` (0-based index in the published grid, log T = 2 + 0.05 i_t)
+    /// and pressure `i_p` (0-based, log P\[GPa\] = −9 + 0.05 i_p), as printed in the file;
+    /// `None` outside the table.
+    pub fn raw_row(&self, i_t: usize, i_p: usize) -> Option<&[f64; N_COLUMNS]> {
+        self.offset(i_t, i_p).map(|k| &self.rows[k])
+    }
+
+    /// Whether node (i_t, i_p) (published-grid indices) is treated as missing (module docs,
+    /// rules 1–4); false outside the table.
     pub fn is_masked(&self, i_t: usize, i_p: usize) -> bool {
-        i_t < N_T && i_p < N_P && self.masked[i_t * N_P + i_p]
+        self.offset(i_t, i_p).is_some_and(|k| self.masked[k])
+    }
+
+    /// The range of log₁₀ T \[K\] of the table's isotherms, (2, 8) for a published file.
+    pub fn log10_t_range(&self) -> (f64, f64) {
+        (
+            grid_log10_t(self.i_t0),
+            grid_log10_t(self.i_t0 + self.n_t - 1),
+        )
+    }
+
+    /// The range of log₁₀ P \[GPa\] of the table's rows, (−9, 13) for a published file.
+    pub fn log10_p_gpa_range(&self) -> (f64, f64) {
+        (
+            grid_log10_p_gpa(self.i_p0),
+            grid_log10_p_gpa(self.i_p0 + self.n_p - 1),
+        )
+    }
+
+    /// Whether the table is the whole published grid (121 × 441) rather than a sub-grid.
+    pub fn is_full_grid(&self) -> bool {
+        (self.n_t, self.n_p) == (N_T, N_P)
     }
 
     /// Number of nodes treated as missing.
@@ -679,7 +806,7 @@ impl Cms19Grid {
 /// mixing procedure). This form (rather than the electron- and molecule-counting form of
 /// Saumon, Chabrier & van Horn 1995, §5) is what the published CD21 Y = 0.275 table contains
 /// wherever H–He interactions vanish: s_CD21 − (X s_H + Y s_He) = 0.2332 k_B/m_u there, this
-/// formula's value (checked by `tests/cms19_mixture.rs`). Zero for y = 0 or 1.
+/// formula's value (checked by `tests/cms19_tables.rs`). Zero for y = 0 or 1.
 pub fn mixing_entropy(y: f64) -> f64 {
     let x = 1.0 - y;
     let n_h = x * M_U_CGS / M_HYDROGEN_CGS;
@@ -917,12 +1044,22 @@ impl Cms19 {
         Ok(y.min(1.0))
     }
 
-    fn domain_err(&self, miss: Miss, file: Cms19File, ln_p: f64, ln_t: f64, y: f64) -> EosError {
-        let name = file.file_name();
+    fn domain_err(&self, miss: Miss, k: usize, ln_p: f64, ln_t: f64, y: f64) -> EosError {
+        let name = self.table.files()[k].file_name();
+        let grid = &self.grids[k];
         let reason = match miss {
-            Miss::TRange => format!("log10 T outside the range [2, 8] of {name}"),
+            Miss::TRange => {
+                let (lo, hi) = grid.log10_t_range();
+                format!("log10 T outside the range [{lo:.2}, {hi:.2}] of {name}")
+            }
             Miss::PRange => {
-                format!("log10 P outside the range [-9, 13] GPa (= [1, 23] in cgs) of {name}")
+                let (lo, hi) = grid.log10_p_gpa_range();
+                format!(
+                    "log10 P outside the range [{lo:.2}, {hi:.2}] GPa (= [{:.2}, {:.2}] in cgs) \
+                     of {name}",
+                    lo + 10.0,
+                    hi + 10.0
+                )
             }
             Miss::Masked => format!(
                 "the table cell touches a missing or unphysical entry of {name} (masked: \
@@ -994,12 +1131,11 @@ impl Cms19 {
                 }
             }
         };
-        let files = self.table.files();
         let mut points = Vec::with_capacity(parts.len());
         for &(k, w) in &parts {
             let p = self.grids[k]
                 .eval(ln_p, ln_t)
-                .map_err(|m| self.domain_err(m, files[k], ln_p, ln_t, y))?;
+                .map_err(|m| self.domain_err(m, k, ln_p, ln_t, y))?;
             points.push((w, p));
         }
         let mix = additive_volume(&points, s_mix);
