@@ -1,7 +1,8 @@
 //! CR16 §4.1 / Table 4: the quadratic radius fit (Chen & Rogers 2016, ApJ 831, 180, Eq. 5).
 //!
-//! Expected values come from the paper: its Table 4 (LaTeX source and the transcribed CSV) and
-//! its Table 2 (radii of rocky-core planets at 10 Gyr).
+//! Expected values come from the paper: its Table 4 (the LaTeX source of the table, copied to
+//! `tests/data/`, and the transcribed CSV in `reference/`) and its Tables 2 and 3 (radii at
+//! 10 Gyr). Every file is checked against its recorded SHA-256 first.
 #![allow(clippy::unwrap_used, clippy::expect_used, clippy::panic)]
 // Parallel arrays (coefficients, errors, names) are indexed by k on purpose.
 #![allow(clippy::needless_range_loop)]
@@ -12,6 +13,8 @@ use kelvin::experiments::fit::{
     COEFFICIENT_NAMES, N_PARAMS,
 };
 use std::path::Path;
+
+mod checksums;
 
 const TABLE4_CSV: &str = concat!(
     env!("CARGO_MANIFEST_DIR"),
@@ -25,10 +28,14 @@ const TABLE3_CSV: &str = concat!(
     env!("CARGO_MANIFEST_DIR"),
     "/../../reference/table3_icerock_10gyr_radii.csv"
 );
-const PAPER_TEX: &str = concat!(
+/// Table 4 as typeset: the `deluxetable` of the paper's LaTeX source (provenance in
+/// `tests/data/README.md`).
+const PAPER_TABLE4_TEX: &str = concat!(
     env!("CARGO_MANIFEST_DIR"),
-    "/../../../shared/paper/chen-rogers-2016.tex"
+    "/tests/data/chen-rogers-2016_table4.tex"
 );
+const REFERENCE_DIR: &str = concat!(env!("CARGO_MANIFEST_DIR"), "/../../reference");
+const TEST_DATA_DIR: &str = concat!(env!("CARGO_MANIFEST_DIR"), "/tests/data");
 
 fn paper_tables() -> (Table4, Table4) {
     assert!(
@@ -36,6 +43,35 @@ fn paper_tables() -> (Table4, Table4) {
         "reference file missing: {TABLE4_CSV}"
     );
     read_table4(Path::new(TABLE4_CSV)).expect("Table 4 CSV parses")
+}
+
+/// The SHA-256 implementation against the FIPS 180-4 examples, then the paper's tables in
+/// `reference/` and the LaTeX excerpt in `tests/data/` against their `SHA256SUMS`.
+#[test]
+fn data_files_match_their_recorded_sha256() {
+    assert_eq!(
+        checksums::sha256_hex(b"abc"),
+        "ba7816bf8f01cfea414140de5dae2223b00361a396177a9cb410ff61f20015ad"
+    );
+    assert_eq!(
+        checksums::sha256_hex(b"abcdbcdecdefdefgefghfghighijhijkijkljklmklmnlmnomnopnopq"),
+        "248d6a61d20638b8e5c026930c3e6039a33ce45964ff2167f6ecedd419db06c1"
+    );
+    assert_eq!(
+        checksums::sha256_hex(b""),
+        "e3b0c44298fc1c149afbf4c8996fb92427ae41e4649b934ca495991b7852b855"
+    );
+    let reference = checksums::check_sha256sums(Path::new(REFERENCE_DIR));
+    for name in [
+        "table1_jovian_radii.csv",
+        "table2_rocky_10gyr_radii.csv",
+        "table3_icerock_10gyr_radii.csv",
+        "table4_fit_coefficients.csv",
+    ] {
+        assert!(reference.iter().any(|n| n == name), "{name} not listed");
+    }
+    let data = checksums::check_sha256sums(Path::new(TEST_DATA_DIR));
+    assert_eq!(data, ["chen-rogers-2016_table4.tex"]);
 }
 
 /// The grid of the synthetic tests: every axis spans the CR16 §4.1 validity range, endpoints
@@ -115,8 +151,8 @@ fn synthetic_samples(truth: &Table4, noise_dex: f64, rng: &mut Gauss) -> Vec<Fit
 #[test]
 fn table4_csv_matches_paper_latex() {
     let (rocky, icerock) = paper_tables();
-    let tex = std::fs::read_to_string(PAPER_TEX)
-        .unwrap_or_else(|e| panic!("paper source missing: {PAPER_TEX}: {e}"));
+    let tex = std::fs::read_to_string(PAPER_TABLE4_TEX)
+        .unwrap_or_else(|e| panic!("paper excerpt missing: {PAPER_TABLE4_TEX}: {e}"));
     let start = tex.find("\\tablenum{4}").expect("Table 4 in the LaTeX");
     let body = &tex[start..];
     let mut n = 0;
@@ -144,6 +180,25 @@ fn table4_csv_matches_paper_latex() {
         }
     }
     assert_eq!(n, N_PARAMS);
+    // The two summary rows, e.g. "adjusted $R^2$ & 0.993 & 0.987 \\".
+    let summary = |label: &str| -> (f64, f64) {
+        let line = body
+            .lines()
+            .find(|l| l.trim().starts_with(label))
+            .unwrap_or_else(|| panic!("no {label:?} row in Table 4"));
+        let nums: Vec<f64> = line.trim()[label.len()..]
+            .replace(['&', '\\'], " ")
+            .split_whitespace()
+            .map(|w| w.parse::<f64>().unwrap())
+            .collect();
+        assert_eq!(nums.len(), 2, "{line}");
+        (nums[0], nums[1])
+    };
+    assert_eq!(
+        summary("adjusted $R^2$"),
+        (rocky.adjusted_r_squared, icerock.adjusted_r_squared)
+    );
+    assert_eq!(summary("rms error"), (rocky.rms_dex, icerock.rms_dex));
     assert_eq!(rocky.adjusted_r_squared, 0.993);
     assert_eq!(icerock.adjusted_r_squared, 0.987);
     assert_eq!(rocky.rms_dex, 0.035);
