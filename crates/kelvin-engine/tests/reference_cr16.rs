@@ -17,11 +17,11 @@ fn tables() -> &'static Cr16Tables {
     T.get_or_init(|| Cr16Tables::load().unwrap())
 }
 
-/// CR16 Table 2 (transcribed in ../shared/reference/table2_rocky_10gyr_radii.csv).
+/// CR16 Table 2 (the project's transcription in reference/table2_rocky_10gyr_radii.csv).
 fn table2(flux: f64, mass: f64, f_env: f64) -> f64 {
     let path = concat!(
         env!("CARGO_MANIFEST_DIR"),
-        "/../../../shared/reference/table2_rocky_10gyr_radii.csv"
+        "/../../reference/table2_rocky_10gyr_radii.csv"
     );
     let text = std::fs::read_to_string(path).unwrap_or_else(|e| panic!("{path}: {e}"));
     for line in text.lines().skip(1) {

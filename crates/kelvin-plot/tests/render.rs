@@ -4,7 +4,8 @@
 //! has dark (text/marker) pixels where the title and the data are.
 //!
 //! Data: CR16 Table 2 (Chen & Rogers 2016, ApJ 831, 180, Table 2: radii at 10 Gyr, rocky
-//! cores) read from ../shared/reference; the "model" values in the comparison figure are a
+//! cores) read from the project's copy in reference/ (checksum in reference/SHA256SUMS, checked
+//! by crates/kelvin/tests/table4_fit.rs); the "model" values in the comparison figure are a
 //! labelled synthetic perturbation of the table (this tests plotting, not physics).
 
 use std::fs;
@@ -14,13 +15,13 @@ use kelvin_plot::*;
 
 const TABLE2: &str = concat!(
     env!("CARGO_MANIFEST_DIR"),
-    "/../../../shared/reference/table2_rocky_10gyr_radii.csv"
+    "/../../reference/table2_rocky_10gyr_radii.csv"
 );
 
 /// (flux_fearth, mass_mearth, f_env, radius_rearth) rows of CR16 Table 2.
 fn table2() -> Vec<(f64, f64, f64, f64)> {
     let text = fs::read_to_string(TABLE2)
-        .unwrap_or_else(|e| panic!("missing shared reference {TABLE2}: {e}"));
+        .unwrap_or_else(|e| panic!("missing reference table {TABLE2}: {e}"));
     let rows: Vec<_> = text
         .lines()
         .skip(1)
