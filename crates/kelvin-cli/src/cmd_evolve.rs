@@ -4,7 +4,7 @@ use clap::{Args, ValueEnum};
 use indicatif::{ProgressBar, ProgressStyle};
 use kelvin::config::{Config, CoreChoice};
 use kelvin::physics::{validate, SharedTables};
-use kelvin::run::evolve_to_dir;
+use kelvin::run::{evolve_to_dir, resume_to_dir, RunOutput};
 use std::io::IsTerminal;
 use std::path::PathBuf;
 use std::str::FromStr;
@@ -57,6 +57,18 @@ pub struct EvolveArgs {
     /// Host mass [M☉] (default: the Sun).
     #[arg(long)]
     pub host_msun: Option<f64>,
+    /// Checkpoint the run state every N accepted steps (0: never; default 50).
+    #[arg(long, value_name = "N")]
+    pub checkpoint_every: Option<usize>,
+    /// Continue the interrupted run whose output directory is DIR from its last checkpoint
+    /// (its configuration is the interrupted run's; no other planet flags or config file).
+    #[arg(
+        long,
+        value_name = "DIR",
+        conflicts_with_all = ["config", "mass_mearth", "f_env", "a_au", "flux_fearth", "core",
+            "age_gyr", "mass_loss", "out", "host_lsun", "host_msun", "checkpoint_every"]
+    )]
+    pub resume: Option<PathBuf>,
     /// No progress bar even on a terminal.
     #[arg(long)]
     pub quiet: bool,
@@ -98,6 +110,9 @@ pub fn config_from(a: &EvolveArgs) -> Result<Config, Box<dyn std::error::Error>>
     if a.overwrite {
         cfg.run.overwrite = true;
     }
+    if let Some(n) = a.checkpoint_every {
+        cfg.run.checkpoint_every_steps = n;
+    }
     if let Some(l) = a.host_lsun {
         cfg.host.luminosity_lsun = l;
     }
@@ -110,38 +125,60 @@ pub fn config_from(a: &EvolveArgs) -> Result<Config, Box<dyn std::error::Error>>
 
 /// Runs `kelvin evolve`.
 pub fn run(a: &EvolveArgs) -> Result<(), Box<dyn std::error::Error>> {
+    if let Some(dir) = &a.resume {
+        let bar = progress_bar(a);
+        // The run's final age is known only once its configuration is read: the bar shows
+        // the age on a log scale up to 10 Gyr.
+        let update = |row: &kelvin_engine::HistoryRow| show_progress(&bar, row, 1.0e10);
+        let (cfg, out) = resume_to_dir(dir, a.overwrite, Some(&update))?;
+        if let Some(b) = &bar {
+            b.finish_and_clear();
+        }
+        return report(&cfg, &out);
+    }
     let cfg = config_from(a)?;
     let tables = SharedTables::load(&cfg)?;
-    let show = !a.quiet && std::io::stderr().is_terminal();
+    let bar = progress_bar(a);
     let age_max = cfg.run.age_gyr * 1.0e9;
-    let bar = if show {
-        let b = ProgressBar::new(1000);
-        b.set_style(
-            ProgressStyle::with_template("{elapsed_precise} [{bar:30}] {msg}")
-                .unwrap_or_else(|_| ProgressStyle::default_bar()),
-        );
-        Some(b)
-    } else {
-        None
-    };
-    let update = |row: &kelvin_engine::HistoryRow| {
-        if let Some(b) = &bar {
-            let frac = if row.star_age > 0.0 {
-                (row.star_age.ln() - 1.0e5f64.ln()) / (age_max.ln() - 1.0e5f64.ln())
-            } else {
-                0.0
-            };
-            b.set_position((frac.clamp(0.0, 1.0) * 1000.0) as u64);
-            b.set_message(format!(
-                "age {:.3e} yr  R {:.3} R⊕  f_env {:.4}  step {}",
-                row.star_age, row.radius_rearth, row.f_env, row.model_number
-            ));
-        }
-    };
+    let update = |row: &kelvin_engine::HistoryRow| show_progress(&bar, row, age_max);
     let out = evolve_to_dir(&cfg, &tables, Some(&update))?;
     if let Some(b) = &bar {
         b.finish_and_clear();
     }
+    report(&cfg, &out)
+}
+
+/// A progress bar on a terminal (none with --quiet or when stderr is not a terminal).
+fn progress_bar(a: &EvolveArgs) -> Option<ProgressBar> {
+    if a.quiet || !std::io::stderr().is_terminal() {
+        return None;
+    }
+    let b = ProgressBar::new(1000);
+    b.set_style(
+        ProgressStyle::with_template("{elapsed_precise} [{bar:30}] {msg}")
+            .unwrap_or_else(|_| ProgressStyle::default_bar()),
+    );
+    Some(b)
+}
+
+/// Moves the bar to `row`'s age on a log scale from 10⁵ yr to `age_max` [yr].
+fn show_progress(bar: &Option<ProgressBar>, row: &kelvin_engine::HistoryRow, age_max: f64) {
+    if let Some(b) = bar {
+        let frac = if row.star_age > 0.0 {
+            (row.star_age.ln() - 1.0e5f64.ln()) / (age_max.ln() - 1.0e5f64.ln())
+        } else {
+            0.0
+        };
+        b.set_position((frac.clamp(0.0, 1.0) * 1000.0) as u64);
+        b.set_message(format!(
+            "age {:.3e} yr  R {:.3} R⊕  f_env {:.4}  step {}",
+            row.star_age, row.radius_rearth, row.f_env, row.model_number
+        ));
+    }
+}
+
+/// Prints what a finished run did; a numerical failure is an error (exit code 5).
+fn report(cfg: &Config, out: &RunOutput) -> Result<(), Box<dyn std::error::Error>> {
     let s = &out.summary;
     println!("run directory: {}", cfg.run.out.display());
     println!("stop reason:   {} ({:?})", s.stop.label(), s.stop);
@@ -156,8 +193,10 @@ pub fn run(a: &EvolveArgs) -> Result<(), Box<dyn std::error::Error>> {
         s.steps, s.retries, s.newton_iterations, s.mass_lost_g, s.wall_time_s
     );
     println!(
-        "written:       history.data, history.csv ({} rows), {} profiles, profiles.index, run.json",
-        out.history_rows, out.profiles
+        "written:       history.data, history.csv ({} rows), {} profiles, profiles.index, run.json, config.toml{}",
+        out.history_rows,
+        out.profiles,
+        if cfg.run.checkpoint_every_steps > 0 { ", checkpoint.bin" } else { "" }
     );
     if let kelvin_engine::StopReason::NumericalFailure { .. } = s.stop {
         return Err(crate::NumericalFailure(format!(

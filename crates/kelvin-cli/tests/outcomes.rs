@@ -61,7 +61,7 @@ fn snapshot(dir: &Path) -> Vec<(String, Vec<u8>)> {
 }
 
 /// Whether `dir` is a whole run directory: run.json, both histories, the profiles that
-/// profiles.index lists, and nothing else.
+/// profiles.index lists, config.toml, possibly checkpoint.bin, and nothing else.
 fn is_whole_run(dir: &Path) -> bool {
     let index = match std::fs::read_to_string(dir.join("profiles.index")) {
         Ok(t) => t,
@@ -77,7 +77,8 @@ fn is_whole_run(dir: &Path) -> bool {
         .map(|s| s.to_string())
         .collect();
     expected.extend((1..=n).map(|i| format!("profile{i}.data")));
-    // The final checkpoint may be kept beside the outputs.
+    // The resolved configuration and the final checkpoint are kept beside the outputs.
+    expected.push("config.toml".into());
     let mut found: Vec<String> = snapshot(dir).into_iter().map(|(n, _)| n).collect();
     found.retain(|f| f != "checkpoint.bin");
     expected.sort();
@@ -176,8 +177,14 @@ fn a_killed_run_leaves_the_earlier_run_whole() {
 fn two_runs_into_one_directory_give_one_run_and_one_refusal() {
     let d = tmp("concurrent");
     let out = d.join("run");
-    let a = evolve(&out, "1", &[]).spawn().unwrap();
-    let b = evolve(&out, "1", &[]).spawn().unwrap();
+    let spawn = || {
+        evolve(&out, "1", &[])
+            .stdout(std::process::Stdio::piped())
+            .stderr(std::process::Stdio::piped())
+            .spawn()
+            .unwrap()
+    };
+    let (a, b) = (spawn(), spawn());
     let (a, b) = (a.wait_with_output().unwrap(), b.wait_with_output().unwrap());
     let ok: Vec<&Output> = [&a, &b]
         .into_iter()
@@ -237,7 +244,7 @@ fn a_grid_counts_a_point_without_a_bound_envelope_as_failed() {
     let stdout = String::from_utf8_lossy(&o.stdout);
     assert!(stdout.contains("(1 runs failed)"), "{stdout}");
     let csv = std::fs::read_to_string(d.join("o/grid.csv")).unwrap();
-    let failed: Vec<&str> = csv.lines().filter(|l| l.contains(",failed,")).collect();
+    let failed: Vec<&str> = csv.lines().filter(|l| l.contains(",\"failed\",")).collect();
     assert_eq!(
         failed.len(),
         2,
@@ -339,4 +346,109 @@ fn every_unknown_key_of_a_config_is_reported_at_once() {
     );
     assert!(e.contains("age_gyrs") && e.contains("age_gyr"), "{e}");
     assert!(!d.join("o").exists());
+}
+
+/// The outputs that must not depend on an interruption: histories and profiles (run.json
+/// holds wall times, config.toml the output path, checkpoint.bin the wall time so far).
+fn track_files(dir: &Path) -> Vec<(String, Vec<u8>)> {
+    snapshot(dir)
+        .into_iter()
+        .filter(|(n, _)| !matches!(n.as_str(), "run.json" | "config.toml" | "checkpoint.bin"))
+        .collect()
+}
+
+/// The same file names with the same bytes (names of differing files in the message).
+fn assert_same_files(found: &[(String, Vec<u8>)], expected: &[(String, Vec<u8>)], what: &str) {
+    let names = |v: &[(String, Vec<u8>)]| v.iter().map(|(n, _)| n.clone()).collect::<Vec<_>>();
+    assert_eq!(names(found), names(expected), "{what}: file names");
+    let differ: Vec<&String> = found
+        .iter()
+        .zip(expected)
+        .filter(|(a, b)| a.1 != b.1)
+        .map(|(a, _)| &a.0)
+        .collect();
+    assert!(differ.is_empty(), "{what}: {differ:?} differ");
+}
+
+#[test]
+fn an_interrupted_run_resumed_gives_the_uninterrupted_files_byte_for_byte() {
+    let d = tmp("resume");
+    // Kepler-36c's set-up (examples/kepler36c.toml) with photo-evaporation, 10 Gyr.
+    let args = |out: &Path| {
+        let mut c = kelvin();
+        c.args([
+            "evolve",
+            "--mass-mearth",
+            "9.41",
+            "--f-env",
+            "0.22",
+            "--a-au",
+            "0.1283",
+            "--host-lsun",
+            "2.91",
+            "--host-msun",
+            "1.071",
+            "--age-gyr",
+            "10",
+            "--mass-loss",
+            "on",
+            "--checkpoint-every",
+            "10",
+            "--quiet",
+            "--out",
+        ])
+        .arg(out);
+        c
+    };
+    let reference = d.join("whole");
+    let o = args(&reference).output().unwrap();
+    assert!(o.status.success(), "{}", stderr(&o));
+    let expected = track_files(&reference);
+    assert!(expected.len() >= 5);
+    let mut resumed = 0;
+    // SIGINT at several moments after the first checkpoint exists, then --resume.
+    for (i, extra_ms) in [0u64, 5, 20, 45, 80].into_iter().enumerate() {
+        let out = d.join(format!("run{i}"));
+        let staged_ck = d.join(format!(".run{i}.kelvin-partial/checkpoint.bin"));
+        let mut child = args(&out)
+            .stdout(std::process::Stdio::null())
+            .stderr(std::process::Stdio::null())
+            .spawn()
+            .unwrap();
+        let t0 = std::time::Instant::now();
+        while !staged_ck.exists() && t0.elapsed().as_secs() < 60 {
+            if child.try_wait().unwrap().is_some() {
+                break;
+            }
+            std::thread::sleep(std::time::Duration::from_micros(200));
+        }
+        std::thread::sleep(std::time::Duration::from_millis(extra_ms));
+        let _ = Command::new("kill")
+            .args(["-INT", &child.id().to_string()])
+            .status();
+        let status = child.wait().unwrap();
+        if status.success() {
+            // Finished before the signal: nothing to resume, and the run is the reference.
+            assert_same_files(&track_files(&out), &expected, &format!("run {i}"));
+            continue;
+        }
+        assert!(!out.exists(), "an interrupted run left {}", out.display());
+        let o = kelvin()
+            .args(["evolve", "--quiet", "--resume"])
+            .arg(&out)
+            .output()
+            .unwrap();
+        assert!(o.status.success(), "resume {i}: {}", stderr(&o));
+        assert_same_files(&track_files(&out), &expected, &format!("resumed run {i}"));
+        resumed += 1;
+    }
+    assert!(resumed >= 2, "only {resumed} of 5 runs were interrupted");
+    // A finished run has nothing to resume.
+    let o = kelvin()
+        .args(["evolve", "--resume"])
+        .arg(&reference)
+        .output()
+        .unwrap();
+    assert_eq!(o.status.code(), Some(4), "{}", stderr(&o));
+    assert!(stderr(&o).contains("nothing to resume"), "{}", stderr(&o));
 }

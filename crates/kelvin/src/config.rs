@@ -347,6 +347,9 @@ pub struct RunConfig {
     pub out: PathBuf,
     /// Replace a previous run in `out` (off: such a run is refused before any work).
     pub overwrite: bool,
+    /// Accepted steps between two checkpoints of the run state (0: none); an interrupted run
+    /// continues from the last one with `kelvin evolve --resume DIR`.
+    pub checkpoint_every_steps: usize,
 }
 
 impl Default for RunConfig {
@@ -356,6 +359,7 @@ impl Default for RunConfig {
             mass_loss: true,
             out: PathBuf::from("runs/kelvin"),
             overwrite: false,
+            checkpoint_every_steps: 50,
         }
     }
 }
@@ -382,6 +386,12 @@ impl Documented for RunConfig {
             key: "overwrite",
             unit: "bool",
             doc: "replace an earlier run in `out` (as --overwrite; off: refused before any work)",
+        },
+        FieldDoc {
+            key: "checkpoint_every_steps",
+            unit: "steps",
+            doc: "checkpoint the run state every N accepted steps and at the end (0: never); \
+                  `kelvin evolve --resume DIR` continues an interrupted run from the last one",
         },
     ];
 }

@@ -149,6 +149,12 @@ impl Table {
 /// Writes `text` to `path` atomically (a temporary file renamed into place), so a crash never
 /// leaves a partial file that could be taken for a result.
 pub fn write_atomic(path: &Path, text: &str) -> Result<(), OutputError> {
+    write_atomic_bytes(path, text.as_bytes())
+}
+
+/// Writes `bytes` to `path` through a unique temporary file in the same directory, synced and
+/// renamed into place.
+pub fn write_atomic_bytes(path: &Path, bytes: &[u8]) -> Result<(), OutputError> {
     let err = |source| OutputError::Io {
         path: path.to_path_buf(),
         source,
@@ -156,7 +162,7 @@ pub fn write_atomic(path: &Path, text: &str) -> Result<(), OutputError> {
     let tmp = unique_temp_path(path);
     let result = (|| {
         let mut f = std::fs::File::create(&tmp)?;
-        f.write_all(text.as_bytes())?;
+        f.write_all(bytes)?;
         f.sync_all()?;
         std::fs::rename(&tmp, path)
     })();

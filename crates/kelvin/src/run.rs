@@ -7,7 +7,7 @@ use crate::physics::{build_run, BuildError, SharedTables};
 use crate::rundir::StagedRunDir;
 use kelvin_api::constants::M_EARTH_CGS;
 use kelvin_engine::{HistoryRow, Observer, Profile, RunSummary};
-use std::path::Path;
+use std::path::{Path, PathBuf};
 use thiserror::Error;
 
 /// Errors of a run.
@@ -17,6 +17,9 @@ pub enum RunError {
     /// The configuration or physics could not be assembled (nothing was written).
     #[error(transparent)]
     Build(#[from] BuildError),
+    /// The tables could not be loaded (nothing was written).
+    #[error(transparent)]
+    Physics(#[from] crate::physics::PhysicsError),
     /// The engine refused to start (nothing was written).
     #[error("engine: {0}")]
     Engine(#[from] kelvin_engine::EngineError),
@@ -230,6 +233,10 @@ struct Collector<'a> {
     progress: Option<&'a dyn Fn(&HistoryRow)>,
     /// Ages [yr] at which a profile is taken (the first model at or past each), ascending.
     marks: Vec<f64>,
+    /// Where checkpoints are written (atomically, the last one kept), if anywhere.
+    checkpoint_path: Option<PathBuf>,
+    /// The first checkpoint that could not be written (the run goes on; reported at the end).
+    checkpoint_error: Option<OutputError>,
 }
 
 impl<'a> Collector<'a> {
@@ -244,7 +251,15 @@ impl<'a> Collector<'a> {
             profiles: Vec::new(),
             progress,
             marks,
+            checkpoint_path: None,
+            checkpoint_error: None,
         }
+    }
+
+    /// Writes every checkpoint the engine hands over to `path`.
+    fn with_checkpoints(mut self, path: PathBuf) -> Self {
+        self.checkpoint_path = Some(path);
+        self
     }
 }
 
@@ -265,7 +280,19 @@ impl Observer for Collector<'_> {
     fn on_profile(&mut self, _row: &HistoryRow, profile: &Profile) {
         self.profiles.push(profile.clone());
     }
+    fn on_checkpoint(&mut self, checkpoint: &kelvin_engine::Checkpoint) {
+        if let (Some(path), None) = (&self.checkpoint_path, &self.checkpoint_error) {
+            if let Err(e) = crate::io::write_atomic_bytes(path, &checkpoint.to_bytes()) {
+                self.checkpoint_error = Some(e);
+            }
+        }
+    }
 }
+
+/// The checkpoint file in a (staging) run directory.
+pub const CHECKPOINT_FILE: &str = "checkpoint.bin";
+/// The resolved configuration of a run, in its staging directory (read by `--resume`).
+pub const STAGED_CONFIG_FILE: &str = "config.toml";
 
 /// What a finished run reports.
 #[derive(Debug)]
@@ -343,16 +370,95 @@ pub fn evolve_to_dir(
 ) -> Result<RunOutput, RunError> {
     let setup = build_run(cfg, tables)?;
     let staged = StagedRunDir::begin(&cfg.run.out, cfg.run.overwrite)?;
-    let mut col = Collector::new(cfg.run.age_gyr * 1.0e9, progress);
-    let summary =
-        match kelvin_engine::evolve(&setup.spec, &setup.physics, &setup.controls, &mut col) {
-            Ok(s) => s,
-            Err(e) => {
-                staged.abandon();
-                return Err(e.into());
-            }
-        };
+    let config_text = toml::to_string(cfg).map_err(|e| OutputError::Io {
+        path: staged.path().join(STAGED_CONFIG_FILE),
+        source: std::io::Error::other(e.to_string()),
+    })?;
+    if let Err(e) = write_atomic(&staged.path().join(STAGED_CONFIG_FILE), &config_text) {
+        staged.abandon();
+        return Err(e.into());
+    }
+    let mut col = Collector::new(cfg.run.age_gyr * 1.0e9, progress)
+        .with_checkpoints(staged.path().join(CHECKPOINT_FILE));
+    let result = kelvin_engine::evolve_with_checkpoints(
+        &setup.spec,
+        &setup.physics,
+        &setup.controls,
+        &mut col,
+        cfg.run.checkpoint_every_steps,
+    );
+    let summary = match result {
+        Ok(s) => s,
+        Err(e) => {
+            staged.abandon();
+            return Err(e.into());
+        }
+    };
+    if let Some(e) = col.checkpoint_error.take() {
+        staged.abandon();
+        return Err(e.into());
+    }
     finish_run_dir(staged, cfg, tables, &col.rows, &col.profiles, &summary)
+}
+
+/// Continues the interrupted run of `target` from its last checkpoint and writes its run
+/// directory; the history and profiles are byte-identical to those of an uninterrupted run.
+/// `overwrite` allows replacing an earlier run at `target` even if the interrupted run's
+/// configuration did not. Returns the run's configuration with the output.
+pub fn resume_to_dir(
+    target: &Path,
+    overwrite: bool,
+    progress: Option<&dyn Fn(&HistoryRow)>,
+) -> Result<(Config, RunOutput), RunError> {
+    use crate::rundir::RunDirError;
+    let staged = StagedRunDir::reopen(target)?;
+    let nothing = |reason: String| RunDirError::NothingToResume {
+        path: target.to_path_buf(),
+        reason,
+    };
+    let cfg_path = staged.path().join(STAGED_CONFIG_FILE);
+    let text = std::fs::read_to_string(&cfg_path)
+        .map_err(|e| nothing(format!("cannot read {}: {e}", cfg_path.display())))?;
+    let mut cfg =
+        Config::from_toml_str(&text, &cfg_path.display().to_string()).map_err(BuildError::from)?;
+    cfg.run.out = target.to_path_buf();
+    crate::physics::validate(&cfg).map_err(BuildError::from)?;
+    if staged.replaces_run() && !(cfg.run.overwrite || overwrite) {
+        return Err(RunDirError::Exists {
+            path: target.to_path_buf(),
+        }
+        .into());
+    }
+    let ck_path = staged.path().join(CHECKPOINT_FILE);
+    let bytes = match std::fs::read(&ck_path) {
+        Ok(b) => b,
+        Err(e) if e.kind() == std::io::ErrorKind::NotFound => {
+            return Err(nothing(format!(
+                "the interrupted run stopped before its first checkpoint (every {} steps): \
+                 start it again without --resume",
+                cfg.run.checkpoint_every_steps
+            ))
+            .into())
+        }
+        Err(e) => return Err(nothing(format!("cannot read {}: {e}", ck_path.display())).into()),
+    };
+    let checkpoint = kelvin_engine::Checkpoint::from_bytes(&bytes)?;
+    let tables = SharedTables::load(&cfg)?;
+    let setup = build_run(&cfg, &tables)?;
+    let mut col = Collector::new(cfg.run.age_gyr * 1.0e9, progress).with_checkpoints(ck_path);
+    let summary = kelvin_engine::resume(
+        &setup.spec,
+        &setup.physics,
+        &setup.controls,
+        &checkpoint,
+        &mut col,
+        cfg.run.checkpoint_every_steps,
+    )?;
+    if let Some(e) = col.checkpoint_error.take() {
+        return Err(e.into());
+    }
+    let out = finish_run_dir(staged, &cfg, &tables, &col.rows, &col.profiles, &summary)?;
+    Ok((cfg, out))
 }
 
 /// Writes a finished run into its staging directory and moves it into place; a run without

@@ -248,18 +248,13 @@ impl StagedRunDir {
     }
 
     /// Re-opens the staging directory of an interrupted run of `target` (for `--resume`).
-    pub fn reopen(target: &Path, overwrite: bool) -> Result<Self, RunDirError> {
+    /// Whether it may replace an earlier run at the target is the caller's to check
+    /// ([`replaces_run`](Self::replaces_run)) against the interrupted run's configuration.
+    pub fn reopen(target: &Path) -> Result<Self, RunDirError> {
         let (lock_path, staging) = siblings(target)?;
         let lock = take_lock(target, &lock_path)?;
-        let fail = |reason: String| {
-            let _ = std::fs::remove_file(&lock_path);
-            RunDirError::NothingToResume {
-                path: target.to_path_buf(),
-                reason,
-            }
-        };
         if !staging.is_dir() {
-            return Err(fail(match target_state(target) {
+            let reason = match target_state(target) {
                 Ok(TargetState::Run) => {
                     "it is a finished run (no interrupted run beside it)".into()
                 }
@@ -267,15 +262,14 @@ impl StagedRunDir {
                     "no interrupted run was found ({} does not exist)",
                     staging.display()
                 ),
-            }));
-        }
-        let state = target_state(target)?;
-        if state == TargetState::Run && !overwrite {
+            };
             let _ = std::fs::remove_file(&lock_path);
-            return Err(RunDirError::Exists {
+            return Err(RunDirError::NothingToResume {
                 path: target.to_path_buf(),
+                reason,
             });
         }
+        let state = target_state(target)?;
         Ok(Self {
             target: target.to_path_buf(),
             staging,
@@ -284,6 +278,11 @@ impl StagedRunDir {
             replaces_run: state == TargetState::Run,
             discarded_partial: false,
         })
+    }
+
+    /// Whether the target holds an earlier run that [`commit`](Self::commit) replaces.
+    pub fn replaces_run(&self) -> bool {
+        self.replaces_run
     }
 
     /// The staging directory, where the run's files are written.
@@ -304,6 +303,7 @@ impl StagedRunDir {
     /// Moves the staging directory into place (replacing an earlier run in one atomic
     /// exchange) and releases the lock.
     pub fn commit(mut self) -> Result<(), RunDirError> {
+        remove_stray_temporaries(&self.staging)?;
         sync_dir(&self.staging)?;
         // The target may have changed since `begin` (it is checked again under the lock).
         let state = target_state(&self.target)?;
@@ -349,6 +349,19 @@ impl Drop for StagedRunDir {
     fn drop(&mut self) {
         self.release();
     }
+}
+
+/// Removes the temporary files (`.<name>.<pid>.<n>.tmp`, see [`crate::io::unique_temp_path`])
+/// that an interrupted writer left in `dir`.
+fn remove_stray_temporaries(dir: &Path) -> Result<(), RunDirError> {
+    for e in std::fs::read_dir(dir).map_err(io_err(dir, "cannot list"))? {
+        let e = e.map_err(io_err(dir, "cannot list"))?;
+        let name = e.file_name().to_string_lossy().into_owned();
+        if name.starts_with('.') && name.ends_with(".tmp") {
+            std::fs::remove_file(e.path()).map_err(io_err(dir, "cannot remove a temporary"))?;
+        }
+    }
+    Ok(())
 }
 
 fn sync_dir(dir: &Path) -> Result<(), RunDirError> {
@@ -486,12 +499,12 @@ mod tests {
     fn resume_needs_an_interrupted_run() {
         let d = tmp("resume");
         let t = d.join("run");
-        let e = StagedRunDir::reopen(&t, false).unwrap_err();
+        let e = StagedRunDir::reopen(&t).unwrap_err();
         assert!(matches!(e, RunDirError::NothingToResume { .. }), "{e}");
         let s = StagedRunDir::begin(&t, false).unwrap();
         write(s.path(), "checkpoint.bin", "x");
         drop(s);
-        let s = StagedRunDir::reopen(&t, false).unwrap();
+        let s = StagedRunDir::reopen(&t).unwrap();
         assert!(s.path().join("checkpoint.bin").exists());
     }
 }
