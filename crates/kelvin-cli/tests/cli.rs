@@ -41,6 +41,18 @@ fn short_run(out: &Path) {
     );
 }
 
+/// What `scripts/test` provides for the MESA-format test.
+const SETUP: &str = "a Python environment with mesa_reader in target/py-venv";
+
+/// The Python interpreter for the MESA-format test: `KELVIN_TEST_PYTHON` (set by
+/// `scripts/test` to its virtual environment's), else `python3`.
+fn test_python() -> String {
+    std::env::var("KELVIN_TEST_PYTHON")
+        .ok()
+        .filter(|p| !p.is_empty())
+        .unwrap_or_else(|| "python3".into())
+}
+
 #[test]
 fn mesa_reader_reads_history_and_profiles() {
     let out = tmp("mesa");
@@ -60,15 +72,31 @@ z = p.data('zone')
 assert z[0] == 1 and len(z) > 10
 print('ok', len(age), len(z))
 "#;
-    let py = Command::new("python3")
+    let python = test_python();
+    let probe = Command::new(&python)
+        .args(["-c", "import mesa_reader"])
+        .output()
+        .unwrap_or_else(|e| {
+            panic!(
+                "cannot run {python} ({e}): run the tests with `scripts/test`, which sets up \
+                 {SETUP}"
+            )
+        });
+    assert!(
+        probe.status.success(),
+        "{python} cannot import mesa_reader: run the tests with `scripts/test`, which sets up \
+         {SETUP}:\n{}",
+        String::from_utf8_lossy(&probe.stderr)
+    );
+    let py = Command::new(&python)
         .arg("-c")
         .arg(script)
         .arg(&out)
         .output()
-        .expect("python3 is needed for this test (CI installs mesa_reader)");
+        .unwrap();
     assert!(
         py.status.success(),
-        "mesa_reader could not read the run (install it with `pip install mesa_reader`): {}",
+        "mesa_reader could not read the run: {}",
         String::from_utf8_lossy(&py.stderr)
     );
     let csv = std::fs::read_to_string(out.join("history.csv")).unwrap();
