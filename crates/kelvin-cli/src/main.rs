@@ -163,7 +163,10 @@ fn exit_code(e: &(dyn std::error::Error + 'static)) -> u8 {
     }
     if e.is::<kelvin::experiments::tables::ReproduceError>() {
         return match e.downcast_ref::<kelvin::experiments::tables::ReproduceError>() {
-            Some(kelvin::experiments::tables::ReproduceError::Reference { .. }) => 2,
+            Some(
+                kelvin::experiments::tables::ReproduceError::Reference { .. }
+                | kelvin::experiments::tables::ReproduceError::Io { .. },
+            ) => 2,
             _ => 1,
         };
     }
