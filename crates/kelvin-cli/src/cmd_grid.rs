@@ -130,24 +130,6 @@ pub fn run(a: &GridArgs) -> Result<(), Box<dyn std::error::Error>> {
         .into());
     };
     let spec = GridSpec::from_path(path)?;
-    validate_spec(&spec)?;
-    // One set of tables for every run: the EOS section must be the same for all points.
-    let cfgs: Vec<Config> = spec
-        .runs()
-        .iter()
-        .map(point_config)
-        .collect::<Result<_, _>>()?;
-    let first = cfgs.first().cloned().unwrap_or_default();
-    if cfgs
-        .iter()
-        .any(|c| c.eos != first.eos || c.kap != first.kap)
-    {
-        return Err(
-            "the [eos] and [kap] sections must be the same for every grid point (one set of tables)"
-                .into(),
-        );
-    }
-    let tables = SharedTables::load(&first)?;
     let existing = GridOutput::new(&a.out);
     if !a.resume
         && !a.overwrite
@@ -160,6 +142,38 @@ pub fn run(a: &GridArgs) -> Result<(), Box<dyn std::error::Error>> {
         ))
         .into());
     }
+    if spec.n_runs() >= 10_000 {
+        // ≈ 50 µs a point: say what the wait is for.
+        eprintln!(
+            "checking the configurations of {} runs before the first one …",
+            spec.n_runs()
+        );
+    }
+    validate_spec(&spec)?;
+    // One set of tables for every run: the [eos] and [kap] sections must be the same for all
+    // points, which only an axis over one of their keys can break.
+    let first = match spec.run(0) {
+        Some(p) => point_config(&p)?,
+        None => Config::default(),
+    };
+    let varies_tables = spec
+        .axis_keys()
+        .iter()
+        .any(|k| k.starts_with("eos.") || k.starts_with("kap."));
+    if varies_tables {
+        for id in 1..spec.n_runs() {
+            let Some(p) = spec.run(id) else { continue };
+            let c = point_config(&p)?;
+            if c.eos != first.eos || c.kap != first.kap {
+                return Err(crate::InvalidInput(format!(
+                    "the [eos] and [kap] sections must be the same for every grid point (one \
+                     set of tables); run {id} differs from run 0"
+                ))
+                .into());
+            }
+        }
+    }
+    let tables = SharedTables::load(&first)?;
     let out = GridOutput::create(&a.out)?;
     let opts = RunOptions {
         jobs: a.jobs.unwrap_or_else(|| {
