@@ -18,13 +18,17 @@ pub mod host;
 
 pub use atm::{
     AtmBoundary, AtmError, AtmInput, Guillot10, Guillot10Params, Photosphere, Photospheres,
+    ThermalOpacity,
 };
 pub use escape::{
-    EscapeError, EscapeInput, EscapeMode, EscapeParams, EscapeRate, EscapeRegime, MurrayClay09,
+    EscapeError, EscapeFormula, EscapeInput, EscapeMode, EscapeParams, EscapeRate, EscapeRegime,
+    MurrayClay09,
 };
-pub use heavy_core::{CoreError, CoreKind, HeavyCore, HeavyCoreParams, RadiogenicParams};
+pub use heavy_core::{
+    CoreError, CoreKind, CoreRadiusRelation, HeavyCore, HeavyCoreParams, RadiogenicParams,
+};
 pub use host::{
-    Host, HostError, HostParams, LuminosityHistory, Orbit, OrbitState, XuvLaw, XuvScaling,
+    Host, HostError, HostParams, LuminosityHistory, Orbit, OrbitState, SunUnit, XuvLaw, XuvScaling,
 };
 
 use thiserror::Error;

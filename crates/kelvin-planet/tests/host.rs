@@ -206,6 +206,7 @@ fn host_params_round_trip_through_toml() {
             },
             xuv_scaling: XuvScaling::Solar,
             mass_msun: 1.071,
+            sun: kelvin_planet::SunUnit::Sun5800K,
         },
     ] {
         let s = toml::to_string(&p).unwrap();

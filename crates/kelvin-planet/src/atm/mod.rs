@@ -175,6 +175,52 @@ pub struct Guillot10Params {
     /// RK4 step in ln P of the photosphere integrations (default 0.02; the RK4 error of
     /// the photospheric radius offset is then < 1e-7 relative in the tests).
     pub photosphere_step_ln_p: f64,
+    /// The thermal opacity κ_th of the atmosphere (τ = κ_th P/g and γ = κ_v/κ_th). Default
+    /// the opacity tables passed in ([`ThermalOpacity::Tables`]).
+    pub thermal_opacity: ThermalOpacity,
+}
+
+/// Where the atmosphere's thermal (infrared) opacity κ_th comes from.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Deserialize, Default)]
+#[serde(rename_all = "snake_case")]
+pub enum ThermalOpacity {
+    /// The Rosseland-mean opacity tables passed to the boundary, at (ρ(P, T), T) (default).
+    #[default]
+    Tables,
+    /// The Rogers & Seager (2010, ApJ 712, 974) power-law fit to the Freedman et al. (2008)
+    /// opacities, κ_th = 10^−7.32 P^0.68 T^0.45 cm² g⁻¹ with P in dyn cm⁻² and T in K
+    /// (1.29e-2 cm² g⁻¹ at 1 bar and 1000 K), as the fixed-τ boundary of Owen & Wu's MESA
+    /// code and of a public MESA driver of the CR16 code lineage use it (physics_params.md
+    /// §2d, §8b). With τ = κ_th P/g the boundary pressure is
+    /// P = [g τ / (10^−7.32 T^0.45)]^(1/1.68).
+    RogersSeager10,
+}
+
+impl ThermalOpacity {
+    /// log₁₀ κ₀ of the Rogers & Seager (2010) fit (κ in cm² g⁻¹, P in dyn cm⁻², T in K).
+    pub const RS10_LOG10_KAPPA0: f64 = -7.32;
+    /// Pressure exponent α of the Rogers & Seager (2010) fit.
+    pub const RS10_ALPHA: f64 = 0.68;
+    /// Temperature exponent β of the Rogers & Seager (2010) fit.
+    pub const RS10_BETA: f64 = 0.45;
+
+    /// Config name (`tables`, `rogers_seager10`).
+    pub fn name(self) -> &'static str {
+        match self {
+            ThermalOpacity::Tables => "tables",
+            ThermalOpacity::RogersSeager10 => "rogers_seager10",
+        }
+    }
+}
+
+/// The Rogers & Seager (2010) power law κ = 10^−7.32 P^0.68 T^0.45 [cm² g⁻¹] at P
+/// [dyn cm⁻²] and T \[K\] (see [`ThermalOpacity::RogersSeager10`]).
+pub fn kappa_rogers_seager10_cm2_g(p_dyn_cm2: f64, t_k: f64) -> Result<f64, AtmError> {
+    let p = check("p_dyn_cm2", p_dyn_cm2, Req::Positive)?;
+    let t = check("t_k", t_k, Req::Positive)?;
+    Ok(10f64.powf(ThermalOpacity::RS10_LOG10_KAPPA0)
+        * p.powf(ThermalOpacity::RS10_ALPHA)
+        * t.powf(ThermalOpacity::RS10_BETA))
 }
 
 impl Default for Guillot10Params {
@@ -186,6 +232,7 @@ impl Default for Guillot10Params {
             max_newton_iterations: 60,
             newton_tolerance: 1e-12,
             photosphere_step_ln_p: 0.02,
+            thermal_opacity: ThermalOpacity::Tables,
         }
     }
 }
@@ -354,9 +401,11 @@ impl Guillot10 {
 
     /// EOS and opacity at (ln P, ln T): ln ρ, ln κ and ∂ ln κ/∂(ln P, ln T).
     ///
-    /// ∂ ln κ/∂ ln P|_T = κ_ρ ∂ln ρ/∂ln P|_T and ∂ ln κ/∂ ln T|_P = κ_ρ ∂ln ρ/∂ln T|_P + κ_T,
-    /// using the EOS's ln ρ partials (= 1/χ_ρ and −χ_T/χ_ρ).
+    /// Tables: ∂ ln κ/∂ ln P|_T = κ_ρ ∂ln ρ/∂ln P|_T and
+    /// ∂ ln κ/∂ ln T|_P = κ_ρ ∂ln ρ/∂ln T|_P + κ_T, using the EOS's ln ρ partials (= 1/χ_ρ and −χ_T/χ_ρ). Rogers & Seager (2010):
+    /// ln κ = ln κ₀ + α ln P + β ln T, partials α and β (ρ still from the EOS, for dr).
     fn local(
+        &self,
         eos: &dyn Eos,
         kap: &dyn Opacity,
         comp: &Composition,
@@ -367,6 +416,23 @@ impl Guillot10 {
             .eval_pt(comp, ln_p, ln_t)
             .map_err(|source| AtmError::Eos { ln_p, ln_t, source })?;
         let ln_rho = st.ln_rho.val;
+        if self.params.thermal_opacity == ThermalOpacity::RogersSeager10 {
+            if !ln_rho.is_finite() {
+                return Err(AtmError::NonFinite {
+                    what: "ln rho",
+                    ln_p,
+                    ln_t,
+                });
+            }
+            return Ok(Local {
+                ln_rho,
+                ln_kappa: ThermalOpacity::RS10_LOG10_KAPPA0 * std::f64::consts::LN_10
+                    + ThermalOpacity::RS10_ALPHA * ln_p
+                    + ThermalOpacity::RS10_BETA * ln_t,
+                k_p: ThermalOpacity::RS10_ALPHA,
+                k_t: ThermalOpacity::RS10_BETA,
+            });
+        }
         let k = kap
             .kappa(comp, ln_rho, ln_t)
             .map_err(|source| AtmError::Opacity {
@@ -454,7 +520,7 @@ impl Guillot10 {
         };
         let mut residual = f64::INFINITY;
         for it in 1..=p.max_newton_iterations {
-            let loc = Self::local(eos, kap, comp, ln_p, ln_t)?;
+            let loc = self.local(eos, kap, comp, ln_p, ln_t)?;
             let gamma = p.kappa_v_cm2_g / loc.ln_kappa.exp();
             let gt = guillot10::temperature_t4(tau, gamma, t_int4, t_eq4)?;
             let f1 = ln_tau - (loc.ln_kappa + ln_p - ln_g);
@@ -536,7 +602,7 @@ impl Guillot10 {
         let mut ln_t = ln_t_guess;
         let mut residual = f64::INFINITY;
         for _ in 0..self.params.max_newton_iterations {
-            let loc = Self::local(eos, kap, comp, ln_p, ln_t)?;
+            let loc = self.local(eos, kap, comp, ln_p, ln_t)?;
             let gamma = self.params.kappa_v_cm2_g / loc.ln_kappa.exp();
             let gt = guillot10::temperature_t4(tau, gamma, t_int4, t_eq4)?;
             let f = 4.0 * ln_t - gt.ln_t4;

@@ -75,6 +75,31 @@ pub enum EscapeMode {
     Off,
 }
 
+/// Which escape formula is evaluated.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Deserialize, Default)]
+#[serde(rename_all = "snake_case")]
+pub enum EscapeFormula {
+    /// CR16 eqs. 1–3 as printed: energy-limited ε π F R_p R_EUV²/(G M_p K) with the
+    /// Erkaev et al. (2007) K and R_EUV from CR16 eq. 2, and the Murray-Clay et al. (2009)
+    /// rr-limited rate, combined by [`EscapeMode`] (default).
+    #[default]
+    Cr16,
+    /// The rate a public MESA driver of the CR16 code lineage imposes (physics_params.md
+    /// §8c): Ṁ = ε π F_XUV R_p³/(G M_p), i.e. K = 1, R_EUV = R_p, energy-limited only
+    /// ([`EscapeMode`] and the rr-limited parameters are not used).
+    LineageEnergyLimited,
+}
+
+impl EscapeFormula {
+    /// Config name (`cr16`, `lineage_energy_limited`).
+    pub fn name(self) -> &'static str {
+        match self {
+            EscapeFormula::Cr16 => "cr16",
+            EscapeFormula::LineageEnergyLimited => "lineage_energy_limited",
+        }
+    }
+}
+
 /// The regime that set the imposed rate.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Deserialize)]
 #[serde(rename_all = "snake_case")]
@@ -126,6 +151,8 @@ pub struct EscapeParams {
     /// the energy supply is the limit: the energy-limited rate is imposed. Default true;
     /// false applies CR16 §2.3 literally (the lesser of the two everywhere).
     pub rr_requires_sonic_point_above_base: bool,
+    /// Which formula is evaluated. Default CR16 eqs. 1–3 ([`EscapeFormula::Cr16`]).
+    pub formula: EscapeFormula,
 }
 
 impl Default for EscapeParams {
@@ -139,6 +166,7 @@ impl Default for EscapeParams {
             alpha_rec_cm3_s: 2.7e-13,
             t_wind_k: 1.0e4,
             rr_requires_sonic_point_above_base: true,
+            formula: EscapeFormula::Cr16,
         }
     }
 }

@@ -3,7 +3,7 @@
 //! imposed.
 
 use super::{check, erkaev07, r_euv_cm, EscapeError, EscapeInput, EscapeMode, EscapeParams};
-use super::{EscapeRate, EscapeRegime};
+use super::{EscapeFormula, EscapeRate, EscapeRegime};
 use crate::Req;
 use kelvin_api::constants::{EV_CGS, G_CGS, K_BOLTZMANN_CGS, M_HYDROGEN_CGS};
 use std::f64::consts::PI;
@@ -25,6 +25,17 @@ pub fn energy_limited_g_s(
     let m = check("m_p_g", m_p_g, Req::Positive)?;
     let k = check("k_tide", k_tide, Req::Positive)?;
     Ok(eps * PI * f * r * re * re / (G_CGS * m * k))
+}
+
+/// The CR16 lineage's energy-limited rate (physics_params.md §8c): Ṁ = ε π F_XUV R_p³ /
+/// (G M_p) [g s⁻¹] — CR16 eq. 1 with K = 1 and R_EUV = R_p. Inputs cgs.
+pub fn lineage_energy_limited_g_s(
+    efficiency: f64,
+    f_xuv_erg_cm2_s: f64,
+    r_p_cm: f64,
+    m_p_g: f64,
+) -> Result<f64, EscapeError> {
+    energy_limited_g_s(efficiency, f_xuv_erg_cm2_s, r_p_cm, r_p_cm, m_p_g, 1.0)
 }
 
 /// Isothermal sound speed of the ionised wind c_s = (2 k T_wind / m_H)^½ [cm s⁻¹]
@@ -89,12 +100,48 @@ impl MurrayClay09 {
         self.params.sigma_13p6_cm2 * (self.params.h_nu0_ev / 13.6).powi(-3)
     }
 
+    /// The lineage's rate (see [`EscapeFormula::LineageEnergyLimited`]): R_EUV = R_p, K = 1,
+    /// energy-limited; the rr-limited rate is not evaluated (reported as NaN).
+    fn lineage_rate(
+        &self,
+        input: &EscapeInput,
+        m: f64,
+        r: f64,
+        f: f64,
+    ) -> Result<EscapeRate, EscapeError> {
+        let p = &self.params;
+        let el = lineage_energy_limited_g_s(p.efficiency, f, r, m)?;
+        let r_hill = erkaev07::r_hill_cm(input.a_cm, m, input.m_star_g)?;
+        let cs = sound_speed_cm_s(p.t_wind_k)?;
+        let (mdot, regime) = if f == 0.0 || p.mode == EscapeMode::Off {
+            (0.0, EscapeRegime::Off)
+        } else {
+            (el, EscapeRegime::EnergyLimited)
+        };
+        Ok(EscapeRate {
+            mdot_g_s: mdot,
+            regime,
+            mdot_energy_limited_g_s: el,
+            mdot_rr_limited_g_s: f64::NAN,
+            r_euv_cm: r,
+            r_euv_floored: false,
+            p_euv_dyn_cm2: f64::NAN,
+            scale_height_cm: f64::NAN,
+            k_tide: 1.0,
+            xi: r_hill / r,
+            lambda_euv: G_CGS * m / (cs * cs * r),
+        })
+    }
+
     /// Both rates and the imposed one for a planet state (see the module docs).
     pub fn rate(&self, input: &EscapeInput) -> Result<EscapeRate, EscapeError> {
         let p = &self.params;
         let m = check("m_p_g", input.m_p_g, Req::Positive)?;
         let r = check("r_p_cm", input.r_p_cm, Req::Positive)?;
         let f = check("f_xuv_erg_cm2_s", input.f_xuv_erg_cm2_s, Req::NonNegative)?;
+        if p.formula == EscapeFormula::LineageEnergyLimited {
+            return self.lineage_rate(input, m, r, f);
+        }
         let (r_euv, floored, p_euv, h) = r_euv_cm(
             m,
             r,

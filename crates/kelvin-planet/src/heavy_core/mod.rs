@@ -9,6 +9,7 @@
 pub mod fmb07;
 pub mod radiogenic;
 pub mod rogers11;
+pub mod rogers_v40;
 
 pub use radiogenic::RadiogenicParams;
 
@@ -53,6 +54,70 @@ pub enum CoreError {
         /// Upper bound [M⊕].
         max_mearth: f64,
     },
+    /// An embedded mass–radius table could not be read.
+    #[error("heavy_core: table {table}, line {line}: {reason}")]
+    Table {
+        /// The table's file name.
+        table: &'static str,
+        /// 1-based line number.
+        line: usize,
+        /// What is wrong.
+        reason: String,
+    },
+    /// A radius relation that does not cover this core composition.
+    #[error("heavy_core: core radius relation {relation} has no {kind} core ({reason})")]
+    RelationNotForKind {
+        /// The relation's config name.
+        relation: &'static str,
+        /// The core kind's name.
+        kind: &'static str,
+        /// Which kinds it covers.
+        reason: &'static str,
+    },
+}
+
+/// Which mass–radius relation sets the core radius.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Hash, Serialize, Deserialize, Default)]
+#[serde(rename_all = "snake_case")]
+pub enum CoreRadiusRelation {
+    /// CR16's fits of the Rogers et al. (2011) models (rocky 0.97 M^0.28, ice–rock
+    /// 1.27 M^0.27; [`rogers11`]) and FMB07 eqs. 7–8 with ice fraction ½ for the 50/50 core
+    /// ([`fmb07`]) (default).
+    #[default]
+    Cr16Fits,
+    /// The "Planet model v40" table at P_ext = 10 Pa for the rocky core, as the population
+    /// driver of the CR16 code lineage uses it ([`rogers_v40`]; physics_params.md §8d).
+    /// Rocky cores only, 0.1–100 M⊕.
+    #[serde(rename = "rogers_v40_10pa")]
+    RogersV40TenPa,
+}
+
+impl CoreRadiusRelation {
+    /// Config name (`cr16_fits`, `rogers_v40_10pa`).
+    pub fn name(self) -> &'static str {
+        match self {
+            CoreRadiusRelation::Cr16Fits => "cr16_fits",
+            CoreRadiusRelation::RogersV40TenPa => "rogers_v40_10pa",
+        }
+    }
+
+    /// Core radius [R⊕] of a `kind` core of mass [M⊕] (> 0).
+    pub fn radius_rearth(self, kind: CoreKind, mass_mearth: f64) -> Result<f64, CoreError> {
+        match self {
+            CoreRadiusRelation::Cr16Fits => kind.radius_rearth(mass_mearth),
+            CoreRadiusRelation::RogersV40TenPa => {
+                let m = check("core mass_mearth", mass_mearth, Req::Positive)?;
+                if kind != CoreKind::Rocky {
+                    return Err(CoreError::RelationNotForKind {
+                        relation: self.name(),
+                        kind: kind.name(),
+                        reason: "the table is for the 30 % Fe / 70 % silicate core only",
+                    });
+                }
+                rogers_v40::RogersV40::embedded()?.radius_rearth(m)
+            }
+        }
+    }
 }
 
 /// Checks one scalar argument.
@@ -169,6 +234,8 @@ pub struct HeavyCoreParams {
     pub thermal_inertia: bool,
     /// Radionuclide table (default: CR16 §2.4).
     pub radiogenic: RadiogenicParams,
+    /// Mass–radius relation of the core (default CR16's fits).
+    pub radius_relation: CoreRadiusRelation,
 }
 
 impl Default for HeavyCoreParams {
@@ -180,6 +247,7 @@ impl Default for HeavyCoreParams {
             radiogenic_heating: true,
             thermal_inertia: true,
             radiogenic: RadiogenicParams::default(),
+            radius_relation: CoreRadiusRelation::default(),
         }
     }
 }
@@ -222,7 +290,10 @@ impl HeavyCore {
         Ok(Self {
             kind: params.kind,
             mass_g,
-            radius_cm: params.kind.radius_cm(mass_g)?,
+            radius_cm: params
+                .radius_relation
+                .radius_rearth(params.kind, mass_g / M_EARTH_CGS)?
+                * R_EARTH_CGS,
             c_v,
             chi,
             radiogenic_heating: params.radiogenic_heating,

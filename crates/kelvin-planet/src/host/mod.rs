@@ -8,9 +8,12 @@
 //! age, taken equal to the planet's age (CR16 §2.1 reset both to zero after re-inflation).
 
 pub mod ribas05;
+pub mod sun;
+
+pub use sun::SunUnit;
 
 use crate::Req;
-use kelvin_api::constants::{AU_CGS, F_EARTH_CGS, GYR_S, L_SUN_CGS, M_SUN_CGS};
+use kelvin_api::constants::{AU_CGS, GYR_S, M_SUN_CGS};
 use serde::{Deserialize, Serialize};
 use std::f64::consts::PI;
 use thiserror::Error;
@@ -105,6 +108,18 @@ pub enum XuvLaw {
         /// is required).
         t_sat_gyr: Option<f64>,
     },
+    /// The Ribas et al. (2005) law without saturation, with an age offset, as a public MESA
+    /// driver of the CR16 code lineage writes it (physics_params.md §8c):
+    /// F(1 AU) = F₀ ((t + t₀)/Gyr)^(−β), F₀ = 29.7 erg cm⁻² s⁻¹, β = 1.23, t₀ = 1 Myr (the
+    /// offset only keeps the law finite at t = 0). At 10 Myr it is 15× the saturated law.
+    Ribas05Unsaturated {
+        /// F₀: XUV flux at 1 AU and (t + t₀) = 1 Gyr [erg cm⁻² s⁻¹].
+        f_1au_1gyr_erg_cm2_s: f64,
+        /// β (the flux falls as (t + t₀)^−β).
+        exponent: f64,
+        /// Age offset t₀ \[Gyr\], > 0.
+        t_offset_gyr: f64,
+    },
 }
 
 impl Default for XuvLaw {
@@ -124,6 +139,16 @@ impl XuvLaw {
             log10_l_euv_1gyr_erg_s: 29.12,
             slope: 1.24,
             t_sat_gyr: None,
+        }
+    }
+
+    /// The unsaturated Ribas law of the CR16 lineage's mass-loss routine (§8c): 29.7,
+    /// β = 1.23, t₀ = 1 Myr.
+    pub fn ribas05_unsaturated() -> Self {
+        XuvLaw::Ribas05Unsaturated {
+            f_1au_1gyr_erg_cm2_s: ribas05::F_1AU_1GYR_ERG_CM2_S,
+            exponent: ribas05::EXPONENT,
+            t_offset_gyr: 1.0e-3,
         }
     }
 }
@@ -152,6 +177,9 @@ pub struct HostParams {
     pub xuv: XuvLaw,
     /// Scaling of the XUV law to a non-solar host. Default with L_bol.
     pub xuv_scaling: XuvScaling,
+    /// What "L☉" (of the luminosity history) and "F⊕" (of [`Orbit::FluxFearth`]) mean.
+    /// Default the IAU 2015 nominal values ([`SunUnit::Iau2015`]).
+    pub sun: SunUnit,
 }
 
 impl Default for HostParams {
@@ -161,6 +189,7 @@ impl Default for HostParams {
             luminosity: LuminosityHistory::default(),
             xuv: XuvLaw::default(),
             xuv_scaling: XuvScaling::default(),
+            sun: SunUnit::default(),
         }
     }
 }
@@ -172,7 +201,7 @@ impl Default for HostParams {
 pub enum Orbit {
     /// Semi-major axis \[AU\], > 0.
     SemiMajorAxisAu(f64),
-    /// Bolometric flux [F⊕ = L☉/(4π AU²)], > 0.
+    /// Bolometric flux in units of the host's [`SunUnit`] F⊕ (IAU: L☉/(4π AU²)), > 0.
     FluxFearth(f64),
 }
 
@@ -183,7 +212,7 @@ pub struct OrbitState {
     pub a_cm: f64,
     /// Bolometric flux F [erg cm⁻² s⁻¹].
     pub f_bol_erg_cm2_s: f64,
-    /// Bolometric flux in F⊕.
+    /// Bolometric flux in the host's F⊕ ([`Host::f_earth_erg_cm2_s`]).
     pub flux_fearth: f64,
     /// XUV flux F_XUV [erg cm⁻² s⁻¹].
     pub f_xuv_erg_cm2_s: f64,
@@ -242,6 +271,19 @@ impl Host {
                     check("t_sat_gyr", t, Req::Positive)?;
                 }
             }
+            XuvLaw::Ribas05Unsaturated {
+                f_1au_1gyr_erg_cm2_s,
+                exponent,
+                t_offset_gyr,
+            } => {
+                check(
+                    "f_1au_1gyr_erg_cm2_s",
+                    f_1au_1gyr_erg_cm2_s,
+                    Req::NonNegative,
+                )?;
+                check("exponent", exponent, Req::Finite)?;
+                check("t_offset_gyr", t_offset_gyr, Req::Positive)?;
+            }
         }
         Ok(Self { params })
     }
@@ -267,7 +309,7 @@ impl Host {
     pub fn l_bol_erg_s(&self, age_s: f64) -> Result<f64, HostError> {
         let t = check("age_s", age_s, Req::NonNegative)?;
         match self.params.luminosity {
-            LuminosityHistory::Constant { l_bol_lsun } => Ok(l_bol_lsun * L_SUN_CGS),
+            LuminosityHistory::Constant { l_bol_lsun } => Ok(l_bol_lsun * self.l_sun_erg_s()),
             LuminosityHistory::PowerLaw {
                 l_ref_lsun,
                 age_ref_gyr,
@@ -279,9 +321,21 @@ impl Host {
                         age_s,
                     });
                 }
-                Ok(l_ref_lsun * L_SUN_CGS * (t / (age_ref_gyr * GYR_S)).powf(exponent))
+                Ok(l_ref_lsun * self.l_sun_erg_s() * (t / (age_ref_gyr * GYR_S)).powf(exponent))
             }
         }
+    }
+
+    /// The solar luminosity unit of this host's luminosity history [erg s⁻¹]
+    /// ([`SunUnit::l_sun_erg_s`]).
+    pub fn l_sun_erg_s(&self) -> f64 {
+        self.params.sun.l_sun_erg_s()
+    }
+
+    /// The flux unit "F⊕" of [`Orbit::FluxFearth`] [erg cm⁻² s⁻¹]
+    /// ([`SunUnit::f_earth_erg_cm2_s`]).
+    pub fn f_earth_erg_cm2_s(&self) -> f64 {
+        self.params.sun.f_earth_erg_cm2_s()
     }
 
     /// Bolometric flux L_bol/(4πa²) [erg cm⁻² s⁻¹] at orbit `a_cm` \[cm\] (> 0).
@@ -328,9 +382,14 @@ impl Host {
                 let log10_l = log10_l_euv_1gyr_erg_s - slope * (t_eff / GYR_S).log10();
                 10f64.powf(log10_l) / (4.0 * PI * AU_CGS * AU_CGS)
             }
+            XuvLaw::Ribas05Unsaturated {
+                f_1au_1gyr_erg_cm2_s,
+                exponent,
+                t_offset_gyr,
+            } => f_1au_1gyr_erg_cm2_s * (t / GYR_S + t_offset_gyr).powf(-exponent),
         };
         let scale = match self.params.xuv_scaling {
-            XuvScaling::WithBolometric => self.l_bol_erg_s(t)? / L_SUN_CGS,
+            XuvScaling::WithBolometric => self.l_bol_erg_s(t)? / self.l_sun_erg_s(),
             XuvScaling::Solar => 1.0,
         };
         Ok(f_1au * scale * (AU_CGS / a).powi(2))
@@ -342,14 +401,14 @@ impl Host {
             Orbit::SemiMajorAxisAu(a_au) => check("a_au", a_au, Req::Positive)? * AU_CGS,
             Orbit::FluxFearth(f) => {
                 let f = check("flux_fearth", f, Req::Positive)?;
-                self.equivalent_orbit_cm(age_s, f * F_EARTH_CGS)?
+                self.equivalent_orbit_cm(age_s, f * self.f_earth_erg_cm2_s())?
             }
         };
         let f_bol = self.f_bol_erg_cm2_s(age_s, a_cm)?;
         Ok(OrbitState {
             a_cm,
             f_bol_erg_cm2_s: f_bol,
-            flux_fearth: f_bol / F_EARTH_CGS,
+            flux_fearth: f_bol / self.f_earth_erg_cm2_s(),
             f_xuv_erg_cm2_s: self.f_xuv_erg_cm2_s(age_s, a_cm)?,
         })
     }
