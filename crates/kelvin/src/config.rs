@@ -60,6 +60,16 @@ pub enum ConfigError {
         /// Each problem (an `UnknownSection` or `UnknownKey`).
         errors: Vec<ConfigError>,
     },
+    /// A preset name that does not exist.
+    #[error("{origin}: unknown preset {name:?} (valid presets: {})", .valid.join(", "))]
+    UnknownPreset {
+        /// File name or "--preset".
+        origin: String,
+        /// The name given.
+        name: String,
+        /// Every valid preset.
+        valid: Vec<String>,
+    },
     /// A value outside its allowed range, or keys that contradict each other.
     #[error("invalid [{section}] {key} = {value}: {reason}")]
     Invalid {
@@ -122,6 +132,9 @@ pub struct PlanetConfig {
     /// Core luminosity on: L_core = −c_v M_core dT/dt + L_radio (CR16 eq. 4). False sets
     /// L_core = 0 (no radiogenic heat, no heat capacity), as CR16 Table 1 (§3.1).
     pub core_luminosity: bool,
+    /// Core mass–radius relation: "cr16_fits" (CR16's Rogers et al. 2011 power laws, FMB07
+    /// for the 50/50 core) or "rogers_v40_10pa" (the v40 table at P_ext = 10 Pa, rocky only).
+    pub core_radius: String,
 }
 
 impl Default for PlanetConfig {
@@ -136,6 +149,7 @@ impl Default for PlanetConfig {
             initial_luminosity_erg_s: None,
             initial_radius_rearth: None,
             core_luminosity: true,
+            core_radius: "cr16_fits".into(),
         }
     }
 }
@@ -196,7 +210,7 @@ impl Documented for PlanetConfig {
         FieldDoc {
             key: "flux_fearth",
             unit: "F_earth",
-            doc: "bolometric flux at the planet, 1 F_earth = L_sun/(4 pi AU^2) (give a_au or flux_fearth)",
+            doc: "bolometric flux at the planet in the F_earth of host.flux_unit (iau2015: L_sun/(4 pi AU^2) = 1.361e6 erg cm^-2 s^-1; sun5800k: 1.356e6, 10 F_earth at 0.32 AU) (give a_au or flux_fearth)",
         },
         FieldDoc {
             key: "initial_entropy_kb",
@@ -217,6 +231,11 @@ impl Documented for PlanetConfig {
             key: "core_luminosity",
             unit: "bool",
             doc: "core heat on: L_core = -c_v M_core dT/dt + L_radio (CR16 eq. 4); false: L_core = 0, no radiogenic heat and no core heat capacity (CR16 Table 1, §3.1)",
+        },
+        FieldDoc {
+            key: "core_radius",
+            unit: "-",
+            doc: "core mass-radius relation: cr16_fits (CR16 §2.1 fits of Rogers et al. 2011: rocky 0.97 M^0.28, icerock 1.27 M^0.27; icerock5050 Fortney, Marley & Barnes 2007 eqs. 7-8 with ice fraction 1/2) or rogers_v40_10pa (rocky cores only: the Rogers 'Planet model v40' table, 30% Fe/70% silicate, at P_ext = 10 Pa, as a public MESA driver of the CR16 code lineage reads it, physics_params.md §8d; monotone log M-log R interpolation, 0.1-100 M_earth, masses outside refused; 3.5% below 0.97 M^0.28 at 20 M_earth)",
         },
     ];
 }
@@ -301,6 +320,9 @@ pub struct HostConfig {
     /// How the XUV law is scaled to this host: `bolometric` (∝ L_bol/L☉) or `solar`
     /// (the Sun-like XUV history CR16 §2.3 assume, whatever L_bol is).
     pub xuv_scaling: String,
+    /// What L☉ (of `luminosity_lsun`) and F⊕ (of `planet.flux_fearth`) mean: "iau2015" or
+    /// "sun5800k" (the 5800 K Sun of the CR16 code lineage).
+    pub flux_unit: String,
 }
 
 impl Default for HostConfig {
@@ -309,6 +331,7 @@ impl Default for HostConfig {
             luminosity_lsun: 1.0,
             mass_msun: 1.0,
             xuv_scaling: "solar".into(),
+            flux_unit: "iau2015".into(),
         }
     }
 }
@@ -330,6 +353,11 @@ impl Documented for HostConfig {
             key: "xuv_scaling",
             unit: "-",
             doc: "XUV law scaled to the host: bolometric (times L_bol/L_sun) or solar (the Sun-like XUV history CR16 assume)",
+        },
+        FieldDoc {
+            key: "flux_unit",
+            unit: "-",
+            doc: "the Sun behind L_sun (luminosity_lsun) and F_earth (planet.flux_fearth): iau2015 (IAU 2015 nominal L_sun = 3.828e33 erg/s, F_earth = L_sun/(4 pi AU^2) = 1.361e6 erg cm^-2 s^-1) or sun5800k (a public MESA driver of the CR16 code lineage, physics_params.md §8a: L_sun = 4 pi R_sun^2 sigma (5800 K)^4 = 3.906e33 erg/s with R_sun = 6.9598e10 cm; its orbits put 10 F_earth at 0.32 AU (AU = 1.496e13 cm), so F_earth = sigma 5800^4 (R_sun/AU)^2 / (10 x 0.32^2) = 1.356e6 erg cm^-2 s^-1)",
         },
     ];
 }
@@ -406,6 +434,8 @@ pub struct AtmConfig {
     pub kappa_v_cm2_g: f64,
     /// Bond albedo.
     pub bond_albedo: f64,
+    /// Thermal opacity of the atmosphere: "tables" or "rogers_seager10".
+    pub thermal_opacity: String,
 }
 
 impl Default for AtmConfig {
@@ -415,6 +445,7 @@ impl Default for AtmConfig {
             tau_boundary: p.tau_boundary,
             kappa_v_cm2_g: p.kappa_v_cm2_g,
             bond_albedo: p.bond_albedo,
+            thermal_opacity: p.thermal_opacity.name().into(),
         }
     }
 }
@@ -436,6 +467,11 @@ impl Documented for AtmConfig {
             key: "bond_albedo",
             unit: "",
             doc: "Bond albedo, T_eq^4 = (1 - A) F / (4 sigma); CR16's Fortney et al. (2007) values not located, 0 by default",
+        },
+        FieldDoc {
+            key: "thermal_opacity",
+            unit: "-",
+            doc: "thermal opacity kappa_th of the boundary (tau_boundary = kappa_th P/g, gamma = kappa_v/kappa_th) and the atmosphere above it: tables (the [kap] opacities) or rogers_seager10 (Rogers & Seager 2010 fit, kappa_th = 10^-7.32 P^0.68 T^0.45 cm^2 g^-1, P in dyn cm^-2, T in K, as the fixed-tau boundary of a public MESA driver of the CR16 code lineage, physics_params.md §2d, §8b)",
         },
     ];
 }
@@ -492,11 +528,13 @@ pub struct EscapeConfig {
     pub efficiency: f64,
     /// Which rate is imposed: "lesser", "energy_limited" or "recombination_limited".
     pub regime: String,
-    /// XUV history: "ribas05" or "cr16_lineage".
+    /// XUV history: "ribas05", "ribas05_unsaturated" or "cr16_lineage".
     pub xuv: String,
     /// Impose the rr-limited rate only where MC09 eq. 20 is valid (sonic point above R_EUV,
     /// λ = GM/(c_s² R_EUV) > 2); elsewhere energy-limited. False: CR16 §2.3 literally.
     pub rr_requires_sonic_point_above_base: bool,
+    /// Escape formula: "cr16" (CR16 eqs. 1-3) or "lineage_energy_limited".
+    pub formula: String,
 }
 
 impl Default for EscapeConfig {
@@ -506,6 +544,7 @@ impl Default for EscapeConfig {
             regime: "lesser".into(),
             xuv: "ribas05".into(),
             rr_requires_sonic_point_above_base: true,
+            formula: "cr16".into(),
         }
     }
 }
@@ -526,12 +565,17 @@ impl Documented for EscapeConfig {
         FieldDoc {
             key: "xuv",
             unit: "-",
-            doc: "host XUV history: ribas05 (29.7 (t/Gyr)^-1.23 erg cm^-2 s^-1 at 1 AU, saturated before 0.1 Gyr) or cr16_lineage (log10 L_EUV = 29.12 - 1.24 log10 t/Gyr, held at its 10 Myr value before 10 Myr)",
+            doc: "host XUV history: ribas05 (Ribas et al. 2005: 29.7 (t/Gyr)^-1.23 erg cm^-2 s^-1 at 1 AU, saturated before 0.1 Gyr), ribas05_unsaturated (29.7 ((t + 1 Myr)/Gyr)^-1.23 at 1 AU, no saturation, as the mass-loss routine of a public MESA driver of the CR16 code lineage, physics_params.md §8c; 15x ribas05 at 10 Myr) or cr16_lineage (log10 L_EUV = 29.12 - 1.24 log10 t/Gyr of another lineage file, physics_params.md §4, held at its 10 Myr value before 10 Myr)",
         },
         FieldDoc {
             key: "rr_requires_sonic_point_above_base",
             unit: "-",
             doc: "with regime = lesser, use the rr-limited rate (MC09 eq. 20) only where its sonic point G M/(2 c_s^2) lies above R_EUV, else energy-limited; false = CR16 §2.3 literally",
+        },
+        FieldDoc {
+            key: "formula",
+            unit: "-",
+            doc: "escape formula: cr16 (CR16 eqs. 1-3 as printed: energy-limited eps pi F R_p R_EUV^2/(G M_p K_tide) and MC09 rr-limited, combined by `regime`) or lineage_energy_limited (a public MESA driver of the CR16 code lineage, physics_params.md §8c: Mdot = eps pi F_XUV R_p^3/(G M_p), K_tide = 1, R_EUV = R_p, energy-limited only; `regime` and the rr-limited keys unused)",
         },
     ];
 }
@@ -540,6 +584,9 @@ impl Documented for EscapeConfig {
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize, Default)]
 #[serde(default, deny_unknown_fields)]
 pub struct Config {
+    /// The preset the values started from (top-level `preset = "NAME"`), if any.
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub preset: Option<String>,
     /// `[planet]`.
     pub planet: PlanetConfig,
     /// `[host]`.
@@ -575,24 +622,201 @@ pub fn sections() -> Vec<(&'static str, &'static [FieldDoc])> {
     ]
 }
 
+/// One value a preset sets.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct PresetSetting {
+    /// Section.
+    pub section: &'static str,
+    /// Key.
+    pub key: &'static str,
+    /// The value, as a TOML literal.
+    pub value: &'static str,
+    /// Where it comes from.
+    pub source: &'static str,
+}
+
+/// A named set of values applied before a file's and the flags' own keys.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct Preset {
+    /// Name (`preset = "NAME"`, `--preset NAME`).
+    pub name: &'static str,
+    /// What it is.
+    pub doc: &'static str,
+    /// The values it sets.
+    pub settings: &'static [PresetSetting],
+}
+
+/// Every preset.
+pub const PRESETS: &[Preset] = &[Preset {
+    name: "cr16_lineage",
+    doc: "the choices of public MESA drivers of the CR16 code lineage (physics_params.md §8),           each evidence about CR16's runs, not a fact about them",
+    settings: &[
+        PresetSetting {
+            section: "host",
+            key: "flux_unit",
+            value: "\"sun5800k\"",
+            source: "§8a: 5800 K Sun of R_sun = 6.9598e10 cm; 10 F_earth at 0.32 AU",
+        },
+        PresetSetting {
+            section: "atm",
+            key: "bond_albedo",
+            value: "0.1",
+            source: "§8a: one constant A = 0.1, folded into the day-side flux",
+        },
+        PresetSetting {
+            section: "atm",
+            key: "kappa_v_cm2_g",
+            value: "0.0033333333333333335",
+            source: "§8b: kappa_v = 1/300 cm^2 g^-1 (1/column depth)",
+        },
+        PresetSetting {
+            section: "atm",
+            key: "tau_boundary",
+            value: "0.6666666666666666",
+            source: "§8b: boundary factor b = 1, tau = 2/3",
+        },
+        PresetSetting {
+            section: "atm",
+            key: "thermal_opacity",
+            value: "\"rogers_seager10\"",
+            source: "§8b, §2d: kappa_IR = 10^-7.32 P^0.68 T^0.45 in the fixed-tau routine",
+        },
+        PresetSetting {
+            section: "planet",
+            key: "core_radius",
+            value: "\"rogers_v40_10pa\"",
+            source: "§8d: rocky core radius from the v40 table at P_ext = 10 Pa (rocky cores only)",
+        },
+        PresetSetting {
+            section: "escape",
+            key: "xuv",
+            value: "\"ribas05_unsaturated\"",
+            source: "§8c: 29.7 ((t + 1 Myr)/Gyr)^-1.23 (a/AU)^-2, no saturation",
+        },
+        PresetSetting {
+            section: "escape",
+            key: "formula",
+            value: "\"lineage_energy_limited\"",
+            source: "§8c: Mdot = eps pi F_XUV R_p^3/(G M_p)",
+        },
+    ],
+}];
+
+/// The preset named `name`, or a typed error naming the valid ones.
+pub fn preset(name: &str, origin: &str) -> Result<&'static Preset, ConfigError> {
+    PRESETS
+        .iter()
+        .find(|p| p.name == name)
+        .ok_or_else(|| ConfigError::UnknownPreset {
+            origin: origin.into(),
+            name: name.into(),
+            valid: PRESETS.iter().map(|p| p.name.to_string()).collect(),
+        })
+}
+
+impl Preset {
+    /// The preset's values as a TOML table of sections.
+    pub fn table(&self) -> Result<toml::Table, ConfigError> {
+        let mut out = toml::Table::new();
+        for s in self.settings {
+            let v: toml::Table =
+                toml::from_str(&format!("v = {}", s.value)).map_err(|e| ConfigError::Parse {
+                    origin: format!("preset {}", self.name),
+                    message: e.to_string(),
+                })?;
+            let sec = out
+                .entry(s.section)
+                .or_insert_with(|| toml::Value::Table(toml::Table::new()));
+            if let (toml::Value::Table(t), Some(v)) = (sec, v.get("v")) {
+                t.insert(s.key.into(), v.clone());
+            }
+        }
+        Ok(out)
+    }
+}
+
+/// Merges `over` into `base`, section by section (keys of `over` win).
+fn merge(base: &mut toml::Table, over: toml::Table) {
+    for (k, v) in over {
+        match (base.get_mut(&k), v) {
+            (Some(toml::Value::Table(b)), toml::Value::Table(o)) => merge(b, o),
+            (_, v) => {
+                base.insert(k, v);
+            }
+        }
+    }
+}
+
 impl Config {
     /// Reads and validates a TOML file.
     pub fn from_file(path: &Path) -> Result<Self, ConfigError> {
+        Self::from_file_with_preset(path, None)
+    }
+
+    /// Reads a TOML file, starting from the values of `preset` (e.g. `--preset`; it
+    /// replaces the file's own `preset` key) when given.
+    pub fn from_file_with_preset(path: &Path, preset: Option<&str>) -> Result<Self, ConfigError> {
         let text = std::fs::read_to_string(path).map_err(|source| ConfigError::Io {
             path: path.to_path_buf(),
             source,
         })?;
-        Self::from_toml_str(&text, &path.display().to_string())
+        Self::from_toml_str_with_preset(&text, &path.display().to_string(), preset)
+    }
+
+    /// The defaults with the values of preset `name` applied.
+    pub fn from_preset(name: &str) -> Result<Self, ConfigError> {
+        Self::from_toml_str_with_preset("", "--preset", Some(name))
     }
 
     /// Parses TOML text; `origin` names it in errors. Unknown sections and keys are refused
     /// with the nearest valid name.
     pub fn from_toml_str(text: &str, origin: &str) -> Result<Self, ConfigError> {
-        let value: toml::Table = toml::from_str(text).map_err(|e| ConfigError::Parse {
+        Self::from_toml_str_with_preset(text, origin, None)
+    }
+
+    /// As [`Config::from_toml_str`], with a preset: the preset named by `preset` (else by
+    /// the text's top-level `preset` key) sets its values first, then the text's own keys
+    /// are applied over them.
+    pub fn from_toml_str_with_preset(
+        text: &str,
+        origin: &str,
+        preset_override: Option<&str>,
+    ) -> Result<Self, ConfigError> {
+        let mut value: toml::Table = toml::from_str(text).map_err(|e| ConfigError::Parse {
             origin: origin.into(),
             message: e.to_string(),
         })?;
+        let file_preset = match value.remove("preset") {
+            None => None,
+            Some(toml::Value::String(s)) => Some(s),
+            Some(other) => {
+                return Err(ConfigError::Invalid {
+                    section: "(top level)",
+                    key: "preset",
+                    value: other.to_string(),
+                    reason: format!(
+                        "expected the name of a preset as a string ({})",
+                        PRESETS
+                            .iter()
+                            .map(|p| p.name)
+                            .collect::<Vec<_>>()
+                            .join(", ")
+                    ),
+                })
+            }
+        };
         check_keys(&value, origin)?;
+        let chosen = match (preset_override, file_preset) {
+            (Some(p), _) => Some((p.to_string(), "--preset".to_string())),
+            (None, Some(p)) => Some((p, origin.to_string())),
+            (None, None) => None,
+        };
+        if let Some((name, from)) = &chosen {
+            let mut base = preset(name, from)?.table()?;
+            merge(&mut base, value);
+            value = base;
+            value.insert("preset".into(), toml::Value::String(name.clone()));
+        }
         let cfg: Config = toml::Value::Table(value)
             .try_into()
             .map_err(|e: toml::de::Error| ConfigError::Parse {
@@ -649,6 +873,21 @@ pub fn defaults_toml() -> String {
         "# kelvin configuration: every key with its unit, default and meaning.\n\
          # Generated from the config structs (`kelvin defaults`).\n",
     );
+    out.push_str(
+        "\n# A named preset sets values before the file's and the flags' own keys are applied\n\
+         # (explicit keys win): `preset = \"NAME\"` as a top-level key, or --preset NAME on\n\
+         # `kelvin evolve` and `kelvin reproduce`. Presets:\n",
+    );
+    for p in PRESETS {
+        out.push_str(&format!("#   {}: {}; sets\n", p.name, p.doc));
+        for s in p.settings {
+            out.push_str(&format!(
+                "#     [{}] {} = {}   ({})\n",
+                s.section, s.key, s.value, s.source
+            ));
+        }
+    }
+    out.push_str("# preset = (unset)\n");
     for (sec, fields) in sections() {
         out.push_str(&format!("\n[{sec}]\n"));
         for f in fields {
@@ -699,6 +938,80 @@ mod tests {
         let err =
             Config::from_toml_str("[planet]\nmass_mearth = \"heavy\"\n", "t.toml").unwrap_err();
         assert!(matches!(err, ConfigError::Parse { .. }), "{err}");
+    }
+
+    #[test]
+    fn preset_sets_values_and_explicit_keys_win() {
+        let c = Config::from_toml_str(
+            "preset = \"cr16_lineage\"\n[atm]\nbond_albedo = 0.3\n",
+            "t.toml",
+        )
+        .unwrap();
+        assert_eq!(c.preset.as_deref(), Some("cr16_lineage"));
+        assert_eq!(c.atm.bond_albedo, 0.3);
+        assert_eq!(c.atm.kappa_v_cm2_g, 1.0 / 300.0);
+        assert_eq!(c.atm.thermal_opacity, "rogers_seager10");
+        assert_eq!(c.host.flux_unit, "sun5800k");
+        assert_eq!(c.planet.core_radius, "rogers_v40_10pa");
+        assert_eq!(c.escape.xuv, "ribas05_unsaturated");
+        assert_eq!(c.escape.formula, "lineage_energy_limited");
+        assert_eq!(c.escape.efficiency, EscapeConfig::default().efficiency);
+        // --preset on its own, and over a file without one.
+        let d = Config::from_preset("cr16_lineage").unwrap();
+        assert_eq!(d.atm.bond_albedo, 0.1);
+        let e = Config::from_toml_str_with_preset(
+            "[atm]\nbond_albedo = 0.2\n",
+            "t",
+            Some("cr16_lineage"),
+        )
+        .unwrap();
+        assert_eq!(
+            (e.atm.bond_albedo, e.host.flux_unit.as_str()),
+            (0.2, "sun5800k")
+        );
+        // Without a preset nothing changes.
+        assert_eq!(Config::from_toml_str("", "t").unwrap(), Config::default());
+    }
+
+    #[test]
+    fn preset_keys_are_documented_and_parse() {
+        for p in PRESETS {
+            p.table().unwrap();
+            for s in p.settings {
+                let (_, fields) = sections()
+                    .into_iter()
+                    .find(|(n, _)| *n == s.section)
+                    .unwrap();
+                assert!(
+                    fields.iter().any(|f| f.key == s.key),
+                    "{}.{}",
+                    s.section,
+                    s.key
+                );
+                assert!(defaults_toml().contains(s.source));
+            }
+        }
+    }
+
+    #[test]
+    fn resolved_config_with_preset_round_trips() {
+        let c = Config::from_preset("cr16_lineage").unwrap();
+        let text = toml::to_string(&c).unwrap();
+        assert_eq!(Config::from_toml_str(&text, "t").unwrap(), c);
+    }
+
+    #[test]
+    fn unknown_preset_names_the_valid_ones() {
+        let err = Config::from_toml_str("preset = \"cr17\"\n", "t.toml").unwrap_err();
+        assert!(matches!(err, ConfigError::UnknownPreset { .. }), "{err}");
+        assert!(err.to_string().contains("cr16_lineage"), "{err}");
+        let err = Config::from_preset("nope").unwrap_err();
+        assert!(err.to_string().contains("cr16_lineage"), "{err}");
+        let err = Config::from_toml_str("preset = 3\n", "t.toml").unwrap_err();
+        assert!(
+            matches!(err, ConfigError::Invalid { key: "preset", .. }),
+            "{err}"
+        );
     }
 
     #[test]

@@ -275,8 +275,81 @@ pub fn validate(cfg: &Config) -> Result<(), ConfigError> {
     }
     escape_mode(&e.regime)?;
     xuv_law(&e.xuv)?;
+    escape_formula(&e.formula)?;
     xuv_scaling(&cfg.host.xuv_scaling)?;
+    sun_unit(&cfg.host.flux_unit)?;
+    thermal_opacity(&a.thermal_opacity)?;
+    let relation = core_radius(&p.core_radius)?;
+    if relation == kelvin_planet::CoreRadiusRelation::RogersV40TenPa
+        && p.core != crate::config::CoreChoice::Rocky
+    {
+        return Err(ConfigError::Invalid {
+            section: "planet",
+            key: "core_radius",
+            value: p.core_radius.clone(),
+            reason: format!(
+                "the v40 table is for rocky cores only (planet.core = {:?}); use cr16_fits",
+                p.core
+            ),
+        });
+    }
     Ok(())
+}
+
+fn sun_unit(s: &str) -> Result<kelvin_planet::SunUnit, ConfigError> {
+    use kelvin_planet::SunUnit;
+    match s {
+        "iau2015" => Ok(SunUnit::Iau2015),
+        "sun5800k" => Ok(SunUnit::Sun5800K),
+        other => Err(ConfigError::Invalid {
+            section: "host",
+            key: "flux_unit",
+            value: other.into(),
+            reason: "expected iau2015 or sun5800k".into(),
+        }),
+    }
+}
+
+fn thermal_opacity(s: &str) -> Result<kelvin_planet::ThermalOpacity, ConfigError> {
+    use kelvin_planet::ThermalOpacity;
+    match s {
+        "tables" => Ok(ThermalOpacity::Tables),
+        "rogers_seager10" => Ok(ThermalOpacity::RogersSeager10),
+        other => Err(ConfigError::Invalid {
+            section: "atm",
+            key: "thermal_opacity",
+            value: other.into(),
+            reason: "expected tables or rogers_seager10".into(),
+        }),
+    }
+}
+
+fn core_radius(s: &str) -> Result<kelvin_planet::CoreRadiusRelation, ConfigError> {
+    use kelvin_planet::CoreRadiusRelation;
+    match s {
+        "cr16_fits" => Ok(CoreRadiusRelation::Cr16Fits),
+        "rogers_v40_10pa" => Ok(CoreRadiusRelation::RogersV40TenPa),
+        other => Err(ConfigError::Invalid {
+            section: "planet",
+            key: "core_radius",
+            value: other.into(),
+            reason: "expected cr16_fits or rogers_v40_10pa".into(),
+        }),
+    }
+}
+
+fn escape_formula(s: &str) -> Result<kelvin_planet::EscapeFormula, ConfigError> {
+    use kelvin_planet::EscapeFormula;
+    match s {
+        "cr16" => Ok(EscapeFormula::Cr16),
+        "lineage_energy_limited" => Ok(EscapeFormula::LineageEnergyLimited),
+        other => Err(ConfigError::Invalid {
+            section: "escape",
+            key: "formula",
+            value: other.into(),
+            reason: "expected cr16 or lineage_energy_limited".into(),
+        }),
+    }
 }
 
 fn escape_mode(s: &str) -> Result<kelvin_planet::EscapeMode, ConfigError> {
@@ -310,6 +383,7 @@ fn xuv_scaling(s: &str) -> Result<kelvin_planet::host::XuvScaling, ConfigError> 
 fn xuv_law(s: &str) -> Result<kelvin_planet::host::XuvLaw, ConfigError> {
     match s {
         "ribas05" => Ok(kelvin_planet::host::XuvLaw::default()),
+        "ribas05_unsaturated" => Ok(kelvin_planet::host::XuvLaw::ribas05_unsaturated()),
         // The lineage law has no saturation; it is held at its 10 Myr value before 10 Myr
         // (the default start of mass loss, CR16 §2.3), so that F_XUV is defined at age 0
         // and the imposed rates are those of the unsaturated law.
@@ -322,7 +396,7 @@ fn xuv_law(s: &str) -> Result<kelvin_planet::host::XuvLaw, ConfigError> {
             section: "escape",
             key: "xuv",
             value: other.into(),
-            reason: "expected ribas05 or cr16_lineage".into(),
+            reason: "expected ribas05, ribas05_unsaturated or cr16_lineage".into(),
         }),
     }
 }
@@ -353,7 +427,13 @@ pub fn planet_spec(cfg: &Config, comp: Composition) -> kelvin_engine::PlanetSpec
             CoreChoice::Icerock5050 => CoreKind::IceRock5050,
         },
         a_au: p.a_au,
-        flux_fearth: p.flux_fearth,
+        // The engine counts fluxes in IAU F⊕; host.flux_unit = sun5800k has its own F⊕.
+        flux_fearth: p.flux_fearth.map(|f| match sun_unit(&cfg.host.flux_unit) {
+            Ok(u) if u != kelvin_planet::SunUnit::Iau2015 => {
+                f * u.f_earth_erg_cm2_s() / kelvin_api::constants::F_EARTH_CGS
+            }
+            _ => f,
+        }),
         bond_albedo: cfg.atm.bond_albedo,
         composition: comp,
         initial,
@@ -372,6 +452,7 @@ pub fn build_run(cfg: &Config, tables: &SharedTables) -> Result<RunSetup, BuildE
     let atm = kp::Guillot10::new(kp::Guillot10Params {
         tau_boundary: cfg.atm.tau_boundary,
         kappa_v_cm2_g: cfg.atm.kappa_v_cm2_g,
+        thermal_opacity: thermal_opacity(&cfg.atm.thermal_opacity)?,
         ..kelvin_engine::adapters::atmosphere_params(cfg.atm.bond_albedo)
     })
     .map_err(|e| BuildError::Planet(e.to_string()))?;
@@ -386,6 +467,7 @@ pub fn build_run(cfg: &Config, tables: &SharedTables) -> Result<RunSetup, BuildE
             // CR16 eq. 4's L_radio, or none with `planet.core_luminosity = false` (Table 1).
             radiogenic_heating: cfg.planet.core_luminosity,
             thermal_inertia: cfg.planet.core_luminosity,
+            radius_relation: core_radius(&cfg.planet.core_radius)?,
             ..kp::HeavyCoreParams::default()
         },
         resolved.m_core_g,
@@ -398,12 +480,14 @@ pub fn build_run(cfg: &Config, tables: &SharedTables) -> Result<RunSetup, BuildE
         },
         xuv: xuv_law(&cfg.escape.xuv)?,
         xuv_scaling: xuv_scaling(&cfg.host.xuv_scaling)?,
+        sun: sun_unit(&cfg.host.flux_unit)?,
     })
     .map_err(|e| BuildError::Planet(e.to_string()))?;
     let escape = kp::MurrayClay09::new(kp::EscapeParams {
         mode: escape_mode(&cfg.escape.regime)?,
         efficiency: cfg.escape.efficiency,
         rr_requires_sonic_point_above_base: cfg.escape.rr_requires_sonic_point_above_base,
+        formula: escape_formula(&cfg.escape.formula)?,
         ..kp::EscapeParams::default()
     })
     .map_err(|e| BuildError::Planet(e.to_string()))?;
