@@ -24,6 +24,10 @@ pub enum OnOff {
 pub struct EvolveArgs {
     /// TOML configuration (see `kelvin defaults`); flags override its values.
     pub config: Option<PathBuf>,
+    /// Start from the values of a named preset (e.g. cr16_lineage; see `kelvin defaults`);
+    /// the config file's and the flags' own keys win over it.
+    #[arg(long, value_name = "NAME")]
+    pub preset: Option<String>,
     /// Total initial planet mass [M⊕].
     #[arg(long)]
     pub mass_mearth: Option<f64>,
@@ -65,7 +69,7 @@ pub struct EvolveArgs {
     #[arg(
         long,
         value_name = "DIR",
-        conflicts_with_all = ["config", "mass_mearth", "f_env", "a_au", "flux_fearth", "core",
+        conflicts_with_all = ["config", "preset", "mass_mearth", "f_env", "a_au", "flux_fearth", "core",
             "age_gyr", "mass_loss", "out", "host_lsun", "host_msun", "checkpoint_every"]
     )]
     pub resume: Option<PathBuf>,
@@ -76,9 +80,10 @@ pub struct EvolveArgs {
 
 /// Builds the configuration from the file and the flags.
 pub fn config_from(a: &EvolveArgs) -> Result<Config, Box<dyn std::error::Error>> {
-    let mut cfg = match &a.config {
-        Some(p) => Config::from_file(p)?,
-        None => Config::default(),
+    let mut cfg = match (&a.config, &a.preset) {
+        (Some(p), preset) => Config::from_file_with_preset(p, preset.as_deref())?,
+        (None, Some(preset)) => Config::from_preset(preset)?,
+        (None, None) => Config::default(),
     };
     let p = &mut cfg.planet;
     if a.mass_mearth.is_some() {

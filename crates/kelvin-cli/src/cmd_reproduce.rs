@@ -49,6 +49,10 @@ pub struct ReproduceArgs {
     /// Base configuration for physics and controls (planet keys are set per cell).
     #[arg(long)]
     pub config: Option<PathBuf>,
+    /// Start the base configuration from a named preset (e.g. cr16_lineage; see
+    /// `kelvin defaults`); the --config file's own keys win over it.
+    #[arg(long, value_name = "NAME")]
+    pub preset: Option<String>,
     /// Output folder.
     #[arg(long)]
     pub out: Option<PathBuf>,
@@ -136,9 +140,10 @@ pub fn run(a: &ReproduceArgs) -> Result<(), Box<dyn std::error::Error>> {
 
 /// The base configuration of a reproduction: `--config` or the defaults.
 pub(crate) fn base_config(a: &ReproduceArgs) -> Result<Config, Box<dyn std::error::Error>> {
-    Ok(match &a.config {
-        Some(p) => Config::from_file(p)?,
-        None => Config::default(),
+    Ok(match (&a.config, &a.preset) {
+        (Some(p), preset) => Config::from_file_with_preset(p, preset.as_deref())?,
+        (None, Some(preset)) => Config::from_preset(preset)?,
+        (None, None) => Config::default(),
     })
 }
 
