@@ -127,7 +127,9 @@ pub fn parse_table(name: &str, text: &str) -> Result<RawTable, EosError> {
                 ));
             }
         }
-        let mut rows = Vec::with_capacity(n);
+        // The count comes from the file: reserve no more rows than the text can hold (each
+        // row is at least 11 one-character numbers and their separators).
+        let mut rows = Vec::with_capacity(n.min(text.len() / (2 * N_COLUMNS)));
         for k in 0..n {
             let Some((rl, row)) = lines.next() else {
                 return Err(err(
