@@ -231,8 +231,11 @@ pub fn parse_mesa_kap(name: &str, text: &str) -> Result<KapTable, KapError> {
         ));
     }
 
-    let mut log10_t = Vec::with_capacity(n_t);
-    let mut values = Vec::with_capacity(n_t * n_r);
+    // The counts come from the header: reserve no more than the rest of the text can hold
+    // (each number is at least one character and a separator).
+    let room = text.len() / 2;
+    let mut log10_t = Vec::with_capacity(n_t.min(room));
+    let mut values = Vec::with_capacity(n_t.saturating_mul(n_r).min(room));
     let mut last_line = rline;
     for (n, l) in lines {
         last_line = n;
