@@ -14,6 +14,7 @@ use arrow_array::{
 use arrow_schema::{DataType, Field, Schema};
 use parquet::arrow::arrow_reader::ParquetRecordBatchReaderBuilder;
 use parquet::arrow::ArrowWriter;
+use parquet::file::metadata::ParquetMetaData;
 use parquet::file::properties::WriterProperties;
 use std::collections::HashMap;
 use std::path::Path;
@@ -174,13 +175,74 @@ fn col<'a, T: 'static>(
     })
 }
 
+/// Checks that every row group and column chunk the footer describes lies inside the file,
+/// before the Parquet reader uses them: the reader panics on a negative chunk offset or size
+/// (`ColumnChunkMetaData::byte_range`) and would allocate whatever size the footer claims.
+fn check_chunks(meta: &ParquetMetaData, file_len: u64, path: &Path) -> Result<(), GridError> {
+    for (g, rg) in meta.row_groups().iter().enumerate() {
+        if rg.num_rows() < 0 {
+            return Err(layout(
+                path,
+                format!("row group {g}: negative row count {}", rg.num_rows()),
+            ));
+        }
+        for (c, col) in rg.columns().iter().enumerate() {
+            let start = col
+                .dictionary_page_offset()
+                .unwrap_or_else(|| col.data_page_offset());
+            let len = col.compressed_size();
+            let end = u64::try_from(start)
+                .ok()
+                .zip(u64::try_from(len).ok())
+                .and_then(|(s, l)| s.checked_add(l));
+            if !end.is_some_and(|e| e <= file_len) || col.num_values() < 0 {
+                return Err(layout(
+                    path,
+                    format!(
+                        "row group {g}, column {c}: chunk at offset {start}, {len} bytes, {} values \
+                         does not lie inside the file ({file_len} bytes)",
+                        col.num_values()
+                    ),
+                ));
+            }
+        }
+    }
+    Ok(())
+}
+
 /// Decodes a grid table from a Parquet file (rows in file order).
+///
+/// The Parquet reader panics on some malformed files (found by fuzzing: an index out of
+/// bounds in its BYTE_STREAM_SPLIT decoder, a negative column-chunk offset in its metadata);
+/// such a panic is returned as [`GridError::ParquetLayout`], so that a damaged `grid.parquet`
+/// given to `kelvin grid merge` is an error like any other, not a crash.
 pub(crate) fn from_parquet_file(file: std::fs::File, path: &Path) -> Result<GridTable, GridError> {
+    // The reader's state is dropped with the closure; nothing observes it after a panic.
+    std::panic::catch_unwind(std::panic::AssertUnwindSafe(|| decode_parquet(file, path)))
+        .unwrap_or_else(|payload| {
+            let what = payload
+                .downcast_ref::<&str>()
+                .map(|s| (*s).to_string())
+                .or_else(|| payload.downcast_ref::<String>().cloned())
+                .unwrap_or_else(|| "unknown cause".into());
+            Err(layout(
+                path,
+                format!("the Parquet reader failed on this file ({what})"),
+            ))
+        })
+}
+
+fn decode_parquet(file: std::fs::File, path: &Path) -> Result<GridTable, GridError> {
     let perr = |source| GridError::Parquet {
         path: path.to_path_buf(),
         source,
     };
+    let file_len = file
+        .metadata()
+        .map_err(|e| GridError::io("reading the size of", path, e))?
+        .len();
     let builder = ParquetRecordBatchReaderBuilder::try_new(file).map_err(perr)?;
+    check_chunks(builder.metadata(), file_len, path)?;
     let schema = builder.schema().clone();
     let names: Vec<String> = schema.fields().iter().map(|f| f.name().clone()).collect();
     const TAIL: [&str; 5] = ["status", "error", "stop_reason", "steps", "wall_s"];
