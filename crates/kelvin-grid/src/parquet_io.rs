@@ -195,7 +195,7 @@ fn check_chunks(meta: &ParquetMetaData, file_len: u64, path: &Path) -> Result<()
                 .ok()
                 .zip(u64::try_from(len).ok())
                 .and_then(|(s, l)| s.checked_add(l));
-            if !end.is_some_and(|e| e <= file_len) || col.num_values() < 0 {
+            if end.is_none_or(|e| e > file_len) || col.num_values() < 0 {
                 return Err(layout(
                     path,
                     format!(
