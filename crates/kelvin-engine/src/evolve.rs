@@ -530,7 +530,9 @@ fn build_initial(
                             s_law,
                             COOLEST_SCAN_STEP_KB,
                             r_max_evolution_cm,
+                            l_core_at_start(set),
                         )
+                        .map(|(s, m, _)| (s, m))
                     })
                 })
             }
@@ -542,6 +544,20 @@ fn build_initial(
             (sm.system.boundary.r_photo_cm / R_EARTH_CGS).ln() - target.ln()
         }),
     }
+}
+
+/// The core's heating of the envelope at age 0 [erg/s]: L_radio(0) (CR16 eq. 4; 0 with the
+/// core's heat off). A static envelope with a smaller intrinsic luminosity takes heat in
+/// from the core and heats up. A failure of the core model counts as 0 (then only L_int ≥ 0
+/// is asked of a start).
+fn l_core_at_start(set: &Setup<'_>) -> f64 {
+    set.phys
+        .core
+        .l_radio_erg_s(set.m_core_g, 0.0)
+        .ok()
+        .filter(|l| l.is_finite())
+        .unwrap_or(0.0)
+        .max(0.0)
 }
 
 /// Finds the entropy whose static model zeroes `f` (monotone increasing in s), by secant

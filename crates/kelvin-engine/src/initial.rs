@@ -1088,33 +1088,61 @@ fn continue_in_flux_capped(
     Ok(Some((s_kb, sm)))
 }
 
-/// The coldest static envelope in [s_lo, s_hi] [k_B/baryon], scanning upwards in steps of
-/// `step_kb`: the first entropy whose static model exists and whose τ = 2/3 radius is below
-/// `r_max_cm`. Used when no hot start below the initial-model cap exists: CR16 §2.1 takes
-/// the hottest bound envelope; a planet without one starts from the coldest static envelope
-/// instead (for a strongly irradiated low-mass planet, the coldest with L ≥ 0, already
-/// close to its irradiated equilibrium), since radii at late ages forget the initial
-/// entropy. `None` when no entropy in the range works.
+/// The coldest static envelope in [s_lo, s_hi] [k_B/baryon] that cools, scanning upwards in
+/// steps of `step_kb`: the first entropy whose static model exists, whose τ = 2/3 radius is
+/// below `r_max_cm` and whose intrinsic luminosity is at least `l_min` (the core's heating
+/// at age 0, L_radio(0) of CR16 eq. 4). Used when no hot start below the initial-model cap
+/// exists. CR16 §2.1 start from a hot, re-inflated envelope that then cools; a colder start,
+/// with L_int < L_core, takes heat in from the core (or, with L_int < 0, from the irradiated
+/// atmosphere) and heats up: 1 M⊕, f_env = 1e-4 at 1000 F⊕ from s = 5 had T_base = 213 K
+/// under T_eq = 1565 K and L_int = −2.3e23 erg/s. The coldest envelope with L_int ≥ l_min
+/// lies within one step above the envelope's equilibrium with its core and irradiation,
+/// and radii at late ages forget the initial entropy. Trials search for a radius up to
+/// `r_max_cm` (not only to the initial-model fraction of the Hill radius).
+///
+/// When no bound envelope in the range cools (every bound model is fainter than the core's
+/// heating: then no bound start in equilibrium exists and the planet heats up whatever its
+/// start), the coldest bound static envelope, the start before this rule. The flag says
+/// whether the start found cools. `None` when no entropy in the range has a bound model.
 pub fn coolest_static(
     set: &Setup<'_>,
     s_lo: f64,
     s_hi: f64,
     step_kb: f64,
     r_max_cm: f64,
-) -> Option<(f64, StaticModel)> {
+    l_min: f64,
+) -> Option<(f64, StaticModel, bool)> {
     // Trials far from the planet's hottest envelope say nothing about table edges.
+    let hill_fraction = if set.r_hill_cm > 0.0 {
+        (r_max_cm / set.r_hill_cm).max(set.controls.initial_max_hill_fraction)
+    } else {
+        set.controls.initial_max_hill_fraction
+    };
+    let wide = Controls {
+        initial_max_hill_fraction: hill_fraction,
+        ..set.controls.clone()
+    };
     let quiet = Setup {
         domain_log: None,
+        controls: &wide,
         ..*set
     };
+    let mut coldest: Option<(f64, StaticModel)> = None;
     let mut s = s_lo;
     while s <= s_hi + 1e-12 {
         if let Ok(m) = static_model_at_entropy(&quiet, s) {
-            if photo_radius(&m) < r_max_cm {
-                return Some((s, m));
+            if photo_radius(&m) >= r_max_cm {
+                // Hotter envelopes are larger still.
+                if coldest.is_some() {
+                    break;
+                }
+            } else if m.model.l[0] >= l_min {
+                return Some((s, m, true));
+            } else if coldest.is_none() {
+                coldest = Some((s, m));
             }
         }
         s += step_kb;
     }
-    None
+    coldest.map(|(s, m)| (s, m, false))
 }
