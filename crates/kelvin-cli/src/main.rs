@@ -72,56 +72,42 @@ fn main() -> ExitCode {
 /// every run failed). See docs/errors.md for every code.
 pub const EXIT_NOTHING_PRODUCED: u8 = 3;
 
-/// An outcome that yielded no result, with the reason (exit code 3).
-#[derive(Debug)]
-pub struct NothingProduced(pub String);
+/// Declares an error type of the command line that carries its message.
+macro_rules! cli_error {
+    ($(#[$doc:meta])* $name:ident) => {
+        $(#[$doc])*
+        #[derive(Debug)]
+        pub struct $name(pub String);
 
-impl std::fmt::Display for NothingProduced {
-    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
-        f.write_str(&self.0)
-    }
+        impl std::fmt::Display for $name {
+            fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+                f.write_str(&self.0)
+            }
+        }
+
+        impl std::error::Error for $name {}
+    };
 }
 
-impl std::error::Error for NothingProduced {}
-
-/// Invalid input found by the command itself (a flag's value out of range, a missing
-/// argument; exit code 2, as clap's own usage errors).
-#[derive(Debug)]
-pub struct InvalidInput(pub String);
-
-impl std::fmt::Display for InvalidInput {
-    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
-        f.write_str(&self.0)
-    }
-}
-
-impl std::error::Error for InvalidInput {}
-
-/// An output folder that may not be written (it holds results and neither resuming nor
-/// overwriting was asked for; exit code 4).
-#[derive(Debug)]
-pub struct OutputRefused(pub String);
-
-impl std::fmt::Display for OutputRefused {
-    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
-        f.write_str(&self.0)
-    }
-}
-
-impl std::error::Error for OutputRefused {}
-
-/// A run that ended in a numerical failure; its run directory holds the track up to then
-/// (exit code 5).
-#[derive(Debug)]
-pub struct NumericalFailure(pub String);
-
-impl std::fmt::Display for NumericalFailure {
-    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
-        f.write_str(&self.0)
-    }
-}
-
-impl std::error::Error for NumericalFailure {}
+cli_error!(
+    /// An outcome that yielded no result, with the reason (exit code 3).
+    NothingProduced
+);
+cli_error!(
+    /// Invalid input found by the command itself (a flag's value out of range, a missing
+    /// argument; exit code 2, as clap's own usage errors).
+    InvalidInput
+);
+cli_error!(
+    /// An output folder that may not be written (it holds results and neither resuming nor
+    /// overwriting was asked for; exit code 4).
+    OutputRefused
+);
+cli_error!(
+    /// A run that ended in a numerical failure; its run directory holds the track up to then
+    /// (exit code 5).
+    NumericalFailure
+);
 
 /// The exit code of an error (docs/errors.md): 2 invalid input (flags, config, grid file,
 /// reference table), 3 nothing produced, 4 output directory refused (exists, locked, foreign,
