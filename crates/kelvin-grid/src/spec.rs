@@ -721,10 +721,12 @@ fn parse_range(
     if n < 1 {
         return Err(bad(format!("`{which}` n = {n} must be at least 1")));
     }
-    const MAX_POINTS: i64 = 10_000_000;
+    // One axis cannot hold more points than a grid holds runs; refused before any value
+    // is made (eight axes of 10⁷ points once took > 2 GB before the run count was checked).
+    const MAX_POINTS: i64 = MAX_RUNS as i64;
     if n > MAX_POINTS {
         return Err(bad(format!(
-            "`{which}` n = {n} exceeds {MAX_POINTS} points on one axis"
+            "`{which}` n = {n} exceeds {MAX_POINTS} points on one axis (the limit of runs per grid file)"
         )));
     }
     if n > 1 && start == stop {
