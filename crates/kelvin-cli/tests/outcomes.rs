@@ -88,8 +88,8 @@ fn is_whole_run(dir: &Path) -> bool {
 
 #[test]
 fn a_planet_without_a_bound_envelope_exits_3_and_writes_nothing() {
-    // 0.01 M⊕ at 10 F⊕ (T_eq ≈ 880 K): the Bondi radius G M / (2 c_s²) ≈ 0.1 R⊕ lies inside
-    // the core (≈ 0.2 R⊕), so no bound static envelope exists.
+    // 0.01 M⊕ at 10 F⊕ (T_eq ≈ 500 K): the Bondi radius G M μ m_u / (2 k T_eq) ≈ 0.18 R⊕ lies
+    // inside the core (≈ 0.27 R⊕), so no bound static envelope exists.
     let d = tmp("unbound");
     let out = d.join("run");
     let o = kelvin()
@@ -111,6 +111,11 @@ fn a_planet_without_a_bound_envelope_exits_3_and_writes_nothing() {
         .unwrap();
     assert_eq!(o.status.code(), Some(3), "{}", stderr(&o));
     assert!(stderr(&o).contains("did not evolve"), "{}", stderr(&o));
+    // The message gives the numbers the search was held to: the Bondi radius at T_eq and
+    // the core radius (0.97 × 0.01^0.28 ≈ 0.27 R⊕, CR16 §2.1).
+    for part in ["R_Bondi = 0.", "R_Hill = ", "core radius 0.27 R_earth"] {
+        assert!(stderr(&o).contains(part), "{part}: {}", stderr(&o));
+    }
     assert!(!out.exists(), "a run without a step left {}", out.display());
     assert_eq!(
         std::fs::read_dir(&d).unwrap().count(),

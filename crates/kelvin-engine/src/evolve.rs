@@ -177,6 +177,30 @@ pub enum UnboundReason {
     /// envelope has inflated into the boil-off regime (Owen & Wu 2016), where it is not
     /// hydrostatic.
     BeyondBondiRadius,
+    /// No bound static envelope at any entropy of the initial-model search: the numbers the
+    /// search was held to.
+    NoBoundStart(Box<NoStartNumbers>),
+}
+
+/// The limits a search for a bound initial model was held to, and what it found.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+pub struct NoStartNumbers {
+    /// Largest τ = 2/3 radius accepted as bound [R⊕]: min(unbound_hill_fraction R_Hill,
+    /// unbound_bondi_fraction R_Bondi).
+    pub r_limit_rearth: f64,
+    /// Bondi radius at T_eq [R⊕].
+    pub r_bondi_rearth: f64,
+    /// Hill radius [R⊕].
+    pub r_hill_rearth: f64,
+    /// Core radius [R⊕].
+    pub r_core_rearth: f64,
+    /// Equilibrium temperature [K].
+    pub t_eq_k: f64,
+    /// Entropy range searched [k_B/baryon].
+    pub s_range_kb: (f64, f64),
+    /// The smallest static envelope found beyond the limit: (entropy [k_B/baryon], τ = 2/3
+    /// radius [R⊕]); `None` when no static envelope exists at all in the range.
+    pub smallest_static_beyond_limit: Option<(f64, f64)>,
 }
 
 /// Why a run ended.
@@ -454,6 +478,7 @@ fn build_initial(
     roche_fraction: f64,
     r_max_roche_cm: f64,
     r_max_evolution_cm: f64,
+    smallest_oversize: &mut Option<(f64, f64)>,
 ) -> Result<Option<(f64, StaticModel)>, EngineError> {
     let at = |s: f64| -> Result<Option<StaticModel>, EngineError> {
         match initial::static_model_at_entropy(set, s) {
@@ -531,6 +556,7 @@ fn build_initial(
                             COOLEST_SCAN_STEP_KB,
                             r_max_evolution_cm,
                             l_core_at_start(set),
+                            smallest_oversize,
                         )
                         .map(|(s, m, _)| (s, m))
                     })
@@ -656,6 +682,7 @@ pub fn evolve_with_checkpoints(
     let t0 = Instant::now();
     let prep = Prepared::new(spec, phys, controls)?;
     let set = prep.setup();
+    let mut smallest_oversize = None;
     let Some((s0_kb, sm)) = build_initial(
         &set,
         spec.initial,
@@ -663,6 +690,7 @@ pub fn evolve_with_checkpoints(
         prep.roche_fraction,
         prep.r_max_roche_cm,
         prep.r_max_evolution_cm,
+        &mut smallest_oversize,
     )?
     else {
         // A search whose trial envelopes (at the planet's own irradiation) left the
@@ -675,7 +703,14 @@ pub fn evolve_with_checkpoints(
             },
             None => StopReason::EnvelopeUnbound {
                 age_yr: 0.0,
-                reason: UnboundReason::NoStaticModel,
+                reason: match spec.initial {
+                    InitialState::Default => {
+                        UnboundReason::NoBoundStart(Box::new(prep.no_start_numbers(
+                            smallest_oversize.map(|(s, r)| (s, r / R_EARTH_CGS)),
+                        )))
+                    }
+                    _ => UnboundReason::NoStaticModel,
+                },
             },
         };
         return Ok(RunSummary {
@@ -814,7 +849,7 @@ impl<'a> Prepared<'a> {
         let f_bol0 = f_bol(phys, &orbit, 0.0)?;
         // Radius cap of a bound initial model: a fraction of min(Hill, Bondi at T_eq).
         let t_eq = (f_bol0 * (1.0 - spec.bond_albedo) / (4.0 * SIGMA_SB_CGS)).powf(0.25);
-        let r_bondi = bondi_radius_cm(m_p, t_eq);
+        let r_bondi = bondi_radius_cm(m_p, t_eq); // as Prepared::t_eq_k
         let r_max_other_cm = (controls.initial_max_bondi_fraction * r_bondi)
             .min(controls.initial_max_core_radii * r_core);
         let r_max_cm = (controls.initial_max_hill_fraction * orbit.r_hill_cm).min(r_max_other_cm);
@@ -841,6 +876,25 @@ impl<'a> Prepared<'a> {
             s_floor,
             domain_log: std::cell::RefCell::new(None),
         })
+    }
+
+    /// The limits of the default initial-model search, for a run that found no start.
+    fn no_start_numbers(&self, smallest: Option<(f64, f64)>) -> NoStartNumbers {
+        let t_eq = self.t_eq_k();
+        NoStartNumbers {
+            r_limit_rearth: self.r_max_evolution_cm / R_EARTH_CGS,
+            r_bondi_rearth: bondi_radius_cm(self.m_p, t_eq) / R_EARTH_CGS,
+            r_hill_rearth: self.run.orbit.r_hill_cm / R_EARTH_CGS,
+            r_core_rearth: self.r_core / R_EARTH_CGS,
+            t_eq_k: t_eq,
+            s_range_kb: (self.s_floor, cr16_s_max_kb(self.m_p / M_EARTH_CGS)),
+            smallest_static_beyond_limit: smallest,
+        }
+    }
+
+    /// Equilibrium temperature at age 0 [K] (the Bondi radius's temperature).
+    fn t_eq_k(&self) -> f64 {
+        (self.f_bol0 * (1.0 - self.run.spec.bond_albedo) / (4.0 * SIGMA_SB_CGS)).powf(0.25)
     }
 
     fn setup(&self) -> Setup<'_> {

@@ -1103,7 +1103,9 @@ fn continue_in_flux_capped(
 /// When no bound envelope in the range cools (every bound model is fainter than the core's
 /// heating: then no bound start in equilibrium exists and the planet heats up whatever its
 /// start), the coldest bound static envelope, the start before this rule. The flag says
-/// whether the start found cools. `None` when no entropy in the range has a bound model.
+/// whether the start found cools. `None` when no entropy in the range has a bound model;
+/// `smallest_oversize` then holds the smallest radius [cm] (and its entropy) of the static
+/// envelopes that exist but lie beyond `r_max_cm`, if any does.
 pub fn coolest_static(
     set: &Setup<'_>,
     s_lo: f64,
@@ -1111,6 +1113,7 @@ pub fn coolest_static(
     step_kb: f64,
     r_max_cm: f64,
     l_min: f64,
+    smallest_oversize: &mut Option<(f64, f64)>,
 ) -> Option<(f64, StaticModel, bool)> {
     // Trials far from the planet's hottest envelope say nothing about table edges.
     let hill_fraction = if set.r_hill_cm > 0.0 {
@@ -1131,7 +1134,11 @@ pub fn coolest_static(
     let mut s = s_lo;
     while s <= s_hi + 1e-12 {
         if let Ok(m) = static_model_at_entropy(&quiet, s) {
-            if photo_radius(&m) >= r_max_cm {
+            let r = photo_radius(&m);
+            if r >= r_max_cm {
+                if smallest_oversize.is_none_or(|(_, r0)| r < r0) {
+                    *smallest_oversize = Some((s, r));
+                }
                 // Hotter envelopes are larger still.
                 if coldest.is_some() {
                     break;

@@ -44,6 +44,27 @@ pub fn describe_stop(stop: &kelvin_engine::StopReason) -> String {
         S::MaxAge => "the requested age was reached".into(),
         S::MaxSteps => "the step limit controls.max_steps was reached".into(),
         S::EnvelopeStripped { age_yr } => format!("envelope stripped at {age_yr:.4e} yr"),
+        S::EnvelopeUnbound {
+            reason: U::NoBoundStart(n),
+            ..
+        } => {
+            let (lo, hi) = n.s_range_kb;
+            let limit = format!(
+                "R = {:.2} R_earth, the largest radius counted as bound (R_Bondi = {:.2} R_earth at T_eq = {:.0} K, R_Hill = {:.1} R_earth; core radius {:.2} R_earth)",
+                n.r_limit_rearth, n.r_bondi_rearth, n.t_eq_k, n.r_hill_rearth, n.r_core_rearth
+            );
+            let found = match n.smallest_static_beyond_limit {
+                Some((s_kb, r)) => format!(
+                    "the smallest static envelope with s in [{lo:.2}, {hi:.2}] k_B/baryon (s = {s_kb:.2}) has R = {r:.2} R_earth, more than {limit}"
+                ),
+                None => format!(
+                    "no static envelope with s in [{lo:.2}, {hi:.2}] k_B/baryon fits inside {limit}"
+                ),
+            };
+            format!(
+                "no bound static envelope exists for this planet at its irradiation: {found} (age 0 yr)"
+            )
+        }
         S::EnvelopeUnbound { age_yr, reason } => {
             let why = match reason {
                 U::NoStaticModel => {

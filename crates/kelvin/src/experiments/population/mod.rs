@@ -135,7 +135,7 @@ pub fn run_track(cfg: &Config, tables: &SharedTables, ages_gyr: &[f64]) -> Track
         StopReason::MaxAge => Fate::Kept,
         StopReason::EnvelopeStripped { .. } => Fate::Stripped,
         StopReason::EnvelopeUnbound {
-            reason: UnboundReason::NoStaticModel,
+            reason: UnboundReason::NoStaticModel | UnboundReason::NoBoundStart(_),
             ..
         } => Fate::NoInitialModel,
         StopReason::EnvelopeUnbound { .. } => Fate::Unbound,
