@@ -341,3 +341,39 @@ fn lineage_energy_limited_rate_by_hand() {
     let cr16 = MurrayClay09::new(EscapeParams::default()).unwrap();
     assert!(cr16.rate(&input).unwrap().mdot_energy_limited_g_s > r.mdot_g_s);
 }
+
+/// The other core relations of `planet.core_radius`: `lineage_v40` is the v40 table for the
+/// rocky core and CR16's fits otherwise; `cr16_power_laws` gives the 50/50 core CR16 §2.1's
+/// 1.27 M^0.27; `fmb07_eq7` is FMB07 eq. 7 with the core's ice fraction (CR16 §2.1: 67 % H₂O)
+/// and has no rocky core.
+#[test]
+fn core_relation_choices_follow_their_sources() {
+    let v40 = RogersV40::embedded().unwrap();
+    let lineage = CoreRadiusRelation::LineageV40;
+    assert_eq!(
+        lineage.radius_rearth(CoreKind::Rocky, 10.0).unwrap(),
+        v40.radius_rearth(10.0).unwrap()
+    );
+    // CR16 §2.1: ice–rock 1.27 M^0.27 → 2.3737 R⊕ at 10 M⊕.
+    let ice = lineage.radius_rearth(CoreKind::IceRock, 10.0).unwrap();
+    assert!((ice - 1.27 * 10f64.powf(0.27)).abs() < 1e-12, "{ice}");
+    let pl = CoreRadiusRelation::Cr16PowerLaws;
+    let r5050 = pl.radius_rearth(CoreKind::IceRock5050, 25.0).unwrap();
+    assert!((r5050 - 1.27 * 25f64.powf(0.27)).abs() < 1e-12, "{r5050}");
+    let rocky = pl.radius_rearth(CoreKind::Rocky, 5.0).unwrap();
+    assert!((rocky - 0.97 * 5f64.powf(0.28)).abs() < 1e-12, "{rocky}");
+    // FMB07 eq. 7 at 1 M⊕ (log M = 0): R = 0.4639 f + 1.1193.
+    let f = CoreRadiusRelation::Fmb07Eq7;
+    let r = f.radius_rearth(CoreKind::IceRock, 1.0).unwrap();
+    assert!((r - (0.4639 * 0.67 + 1.1193)).abs() < 1e-12, "{r}");
+    let r = f.radius_rearth(CoreKind::IceRock5050, 1.0).unwrap();
+    assert!((r - (0.4639 * 0.5 + 1.1193)).abs() < 1e-12, "{r}");
+    assert!(matches!(
+        f.radius_rearth(CoreKind::Rocky, 5.0),
+        Err(CoreError::RelationNotForKind { .. })
+    ));
+    for r in CoreRadiusRelation::ALL {
+        assert_eq!(CoreRadiusRelation::from_name(r.name()), Some(r));
+    }
+    assert_eq!(CoreRadiusRelation::from_name("fmb07"), None);
+}

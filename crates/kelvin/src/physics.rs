@@ -1,6 +1,6 @@
 //! Builds the microphysics objects named in a [`Config`](crate::config::Config).
 
-use crate::config::{Config, ConfigError, EosConfig};
+use crate::config::{Config, ConfigError, CoreChoice, EosConfig};
 use kelvin_api::{Composition, Eos};
 use kelvin_eos::cms19::{Cms19, Cms19Table};
 use kelvin_eos::{MetalTreatment, Scvh95, Scvh95Options};
@@ -280,20 +280,31 @@ pub fn validate(cfg: &Config) -> Result<(), ConfigError> {
     sun_unit(&cfg.host.flux_unit)?;
     thermal_opacity(&a.thermal_opacity)?;
     let relation = core_radius(&p.core_radius)?;
-    if relation == kelvin_planet::CoreRadiusRelation::RogersV40TenPa
-        && p.core != crate::config::CoreChoice::Rocky
-    {
+    let kind = core_kind(p.core);
+    if !relation.covers(kind) {
         return Err(ConfigError::Invalid {
             section: "planet",
             key: "core_radius",
             value: p.core_radius.clone(),
             reason: format!(
-                "the v40 table is for rocky cores only (planet.core = {:?}); use cr16_fits",
+                "{} has no {} core (planet.core = {:?}); lineage_v40 and cr16_fits cover every core",
+                relation.name(),
+                kind.name(),
                 p.core
             ),
         });
     }
     Ok(())
+}
+
+/// The core composition of a configuration's `planet.core`.
+fn core_kind(core: CoreChoice) -> kelvin_planet::CoreKind {
+    use kelvin_planet::CoreKind;
+    match core {
+        CoreChoice::Rocky => CoreKind::Rocky,
+        CoreChoice::Icerock => CoreKind::IceRock,
+        CoreChoice::Icerock5050 => CoreKind::IceRock5050,
+    }
 }
 
 fn sun_unit(s: &str) -> Result<kelvin_planet::SunUnit, ConfigError> {
@@ -326,16 +337,15 @@ fn thermal_opacity(s: &str) -> Result<kelvin_planet::ThermalOpacity, ConfigError
 
 fn core_radius(s: &str) -> Result<kelvin_planet::CoreRadiusRelation, ConfigError> {
     use kelvin_planet::CoreRadiusRelation;
-    match s {
-        "cr16_fits" => Ok(CoreRadiusRelation::Cr16Fits),
-        "rogers_v40_10pa" => Ok(CoreRadiusRelation::RogersV40TenPa),
-        other => Err(ConfigError::Invalid {
-            section: "planet",
-            key: "core_radius",
-            value: other.into(),
-            reason: "expected cr16_fits or rogers_v40_10pa".into(),
-        }),
-    }
+    CoreRadiusRelation::from_name(s).ok_or_else(|| ConfigError::Invalid {
+        section: "planet",
+        key: "core_radius",
+        value: s.into(),
+        reason: format!(
+            "expected one of {}",
+            CoreRadiusRelation::ALL.map(|r| r.name()).join(", ")
+        ),
+    })
 }
 
 fn escape_formula(s: &str) -> Result<kelvin_planet::EscapeFormula, ConfigError> {
@@ -456,11 +466,7 @@ pub fn build_run(cfg: &Config, tables: &SharedTables) -> Result<RunSetup, BuildE
         ..kelvin_engine::adapters::atmosphere_params(cfg.atm.bond_albedo)
     })
     .map_err(|e| BuildError::Planet(e.to_string()))?;
-    let kind = match spec.core_kind {
-        kelvin_engine::CoreKind::Rocky => kp::CoreKind::Rocky,
-        kelvin_engine::CoreKind::IceRock => kp::CoreKind::IceRock,
-        kelvin_engine::CoreKind::IceRock5050 => kp::CoreKind::IceRock5050,
-    };
+    let kind = core_kind(cfg.planet.core);
     let core = kp::HeavyCore::new(
         &kp::HeavyCoreParams {
             kind,

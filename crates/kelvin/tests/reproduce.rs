@@ -66,6 +66,8 @@ fn summary_statistics_on_hand_made_residuals() {
         stop: "max_age".into(),
         steps: 1,
         wall_s: 0.0,
+        initial_entropy_kb: 7.0,
+        floor_start: false,
     };
     let r = vec![
         mk(2.0, 2.02),

@@ -90,33 +90,91 @@ pub enum CoreRadiusRelation {
     /// Rocky cores only, 0.1–100 M⊕.
     #[serde(rename = "rogers_v40_10pa")]
     RogersV40TenPa,
+    /// The lineage's cores as far as they are public: the v40 table (P_ext = 10 Pa) for the
+    /// rocky core, CR16's fits for the others (the lineage's ice–rock table is not public,
+    /// physics_params.md §8d). What `preset = "cr16_lineage"` sets.
+    #[serde(rename = "lineage_v40")]
+    LineageV40,
+    /// CR16 §2.1's power laws for every kind: rocky 0.97 M^0.28, ice–rock and the 50/50 core
+    /// 1.27 M^0.27 (the Table 1 candidate that is not FMB07).
+    Cr16PowerLaws,
+    /// Fortney, Marley & Barnes (2007) eq. 7 for the ice-bearing cores with their ice
+    /// fraction (ice–rock 0.67, CR16 §2.1; the 50/50 core ½). Rocky cores are refused (eq. 7
+    /// at f = 0 is iron-free rock, not CR16's 30 % Fe core).
+    #[serde(rename = "fmb07_eq7")]
+    Fmb07Eq7,
 }
 
+/// Ice mass fraction of CR16's ice–rock core (67 % H₂O, 23 % silicate, 10 % Fe; CR16 §2.1).
+pub const ICE_ROCK_ICE_FRACTION: f64 = 0.67;
+
 impl CoreRadiusRelation {
-    /// Config name (`cr16_fits`, `rogers_v40_10pa`).
+    /// Config name (`cr16_fits`, `rogers_v40_10pa`, `lineage_v40`, `cr16_power_laws`,
+    /// `fmb07_eq7`).
     pub fn name(self) -> &'static str {
         match self {
             CoreRadiusRelation::Cr16Fits => "cr16_fits",
             CoreRadiusRelation::RogersV40TenPa => "rogers_v40_10pa",
+            CoreRadiusRelation::LineageV40 => "lineage_v40",
+            CoreRadiusRelation::Cr16PowerLaws => "cr16_power_laws",
+            CoreRadiusRelation::Fmb07Eq7 => "fmb07_eq7",
+        }
+    }
+
+    /// Every relation, in config-name order of the docs.
+    pub const ALL: [CoreRadiusRelation; 5] = [
+        CoreRadiusRelation::Cr16Fits,
+        CoreRadiusRelation::RogersV40TenPa,
+        CoreRadiusRelation::LineageV40,
+        CoreRadiusRelation::Cr16PowerLaws,
+        CoreRadiusRelation::Fmb07Eq7,
+    ];
+
+    /// Whether the relation has a core of this kind.
+    pub fn covers(self, kind: CoreKind) -> bool {
+        match self {
+            CoreRadiusRelation::RogersV40TenPa => kind == CoreKind::Rocky,
+            CoreRadiusRelation::Fmb07Eq7 => kind != CoreKind::Rocky,
+            _ => true,
         }
     }
 
     /// Core radius [R⊕] of a `kind` core of mass [M⊕] (> 0).
     pub fn radius_rearth(self, kind: CoreKind, mass_mearth: f64) -> Result<f64, CoreError> {
-        match self {
-            CoreRadiusRelation::Cr16Fits => kind.radius_rearth(mass_mearth),
-            CoreRadiusRelation::RogersV40TenPa => {
-                let m = check("core mass_mearth", mass_mearth, Req::Positive)?;
-                if kind != CoreKind::Rocky {
-                    return Err(CoreError::RelationNotForKind {
-                        relation: self.name(),
-                        kind: kind.name(),
-                        reason: "the table is for the 30 % Fe / 70 % silicate core only",
-                    });
-                }
+        let m = check("core mass_mearth", mass_mearth, Req::Positive)?;
+        if !self.covers(kind) {
+            return Err(CoreError::RelationNotForKind {
+                relation: self.name(),
+                kind: kind.name(),
+                reason: match self {
+                    CoreRadiusRelation::RogersV40TenPa => {
+                        "the table is for the 30 % Fe / 70 % silicate core only"
+                    }
+                    _ => "FMB07 eq. 7 is for ice/rock mixtures; at f = 0 it is iron-free rock",
+                },
+            });
+        }
+        match (self, kind) {
+            (CoreRadiusRelation::Cr16Fits, _) => kind.radius_rearth(m),
+            (CoreRadiusRelation::RogersV40TenPa | CoreRadiusRelation::LineageV40, CoreKind::Rocky) => {
                 rogers_v40::RogersV40::embedded()?.radius_rearth(m)
             }
+            (CoreRadiusRelation::LineageV40, _) => kind.radius_rearth(m),
+            (CoreRadiusRelation::Cr16PowerLaws, CoreKind::Rocky) => {
+                Ok(rogers11::radius_rocky_rearth(m))
+            }
+            (CoreRadiusRelation::Cr16PowerLaws, _) => Ok(rogers11::radius_ice_rock_rearth(m)),
+            (CoreRadiusRelation::Fmb07Eq7, CoreKind::IceRock) => {
+                fmb07::radius_ice_rock_rearth(ICE_ROCK_ICE_FRACTION, m)
+            }
+            (CoreRadiusRelation::Fmb07Eq7, _) => fmb07::radius_ice_rock_rearth(0.5, m),
+            (CoreRadiusRelation::RogersV40TenPa, _) => unreachable!("refused by covers() above"),
         }
+    }
+
+    /// The relation of config name `name`, if there is one.
+    pub fn from_name(name: &str) -> Option<Self> {
+        Self::ALL.into_iter().find(|r| r.name() == name)
     }
 }
 

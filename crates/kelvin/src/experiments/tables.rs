@@ -145,6 +145,12 @@ pub struct CellResult {
     pub steps: usize,
     /// Wall time [s].
     pub wall_s: f64,
+    /// Entropy of the initial model [k_B/baryon] (NaN when none was built).
+    pub initial_entropy_kb: f64,
+    /// Whether the initial model sits at the floor of the initial-model entropy search
+    /// (`controls.initial_s_min_kb`, or 0.5 below CR16's s_max when that is lower): the
+    /// search found no hotter bound start.
+    pub floor_start: bool,
 }
 
 /// Summary numbers of a comparison.
@@ -162,6 +168,9 @@ pub struct Summary {
     pub mean_rel: f64,
     /// Largest |ΔR/R| and its cell.
     pub worst: Option<(f64, RadiusCell)>,
+    /// Runs (of every cell, with or without a paper value) that started at the entropy
+    /// search's floor.
+    pub floor_starts: usize,
 }
 
 /// The q-quantile of ascending `sorted` (linear interpolation between order statistics; NaN
@@ -199,6 +208,7 @@ pub fn summarize(results: &[CellResult]) -> Summary {
             .iter()
             .copied()
             .max_by(|a, b| a.0.abs().total_cmp(&b.0.abs())),
+        floor_starts: results.iter().filter(|r| r.floor_start).count(),
     }
 }
 
@@ -221,6 +231,10 @@ pub fn run_cells(
         cfg.planet.core = core;
         cfg.run.age_gyr = age_gyr;
         cfg.run.mass_loss = false;
+        let s_floor = cfg
+            .controls
+            .initial_s_min_kb
+            .min(kelvin_engine::cr16_s_max_kb(c.mass_mearth) - 0.5);
         let r = match evolve_in_memory(&cfg, &tables, &mut NullObserver) {
             Ok(s) => {
                 let reached = matches!(s.stop, kelvin_engine::StopReason::MaxAge);
@@ -235,6 +249,8 @@ pub fn run_cells(
                     stop: s.stop.label().into(),
                     steps: s.steps,
                     wall_s: s.wall_time_s,
+                    initial_entropy_kb: s.initial_entropy_kb,
+                    floor_start: (s.initial_entropy_kb - s_floor).abs() < 1e-6,
                 }
             }
             Err(e) => CellResult {
@@ -243,6 +259,8 @@ pub fn run_cells(
                 stop: format!("error: {e}"),
                 steps: 0,
                 wall_s: 0.0,
+                initial_entropy_kb: f64::NAN,
+                floor_start: false,
             },
         };
         r
@@ -262,12 +280,12 @@ pub fn write_outputs(
         source,
     })?;
     let mut csv = String::from(
-        "flux_fearth,mass_mearth,f_env,radius_paper_rearth,radius_kelvin_rearth,rel_diff,stop_reason,steps,wall_s\n",
+        "flux_fearth,mass_mearth,f_env,radius_paper_rearth,radius_kelvin_rearth,rel_diff,stop_reason,steps,wall_s,initial_entropy_kb,floor_start\n",
     );
     for r in results {
         let _ = writeln!(
             csv,
-            "{},{},{},{},{},{},{},{},{:.3}",
+            "{},{},{},{},{},{},{},{},{:.3},{:.4},{}",
             r.cell.flux_fearth,
             r.cell.mass_mearth,
             r.cell.f_env,
@@ -276,7 +294,9 @@ pub fn write_outputs(
             r.radius_rearth / r.cell.radius_rearth - 1.0,
             r.stop.replace(',', ";"),
             r.steps,
-            r.wall_s
+            r.wall_s,
+            r.initial_entropy_kb,
+            r.floor_start
         );
     }
     crate::io::write_atomic(&out.join(format!("{name}.csv")), &csv)?;
@@ -288,6 +308,11 @@ pub fn write_outputs(
         100.0 * s.median_abs_rel,
         100.0 * s.p95_abs_rel,
         100.0 * s.mean_rel
+    );
+    let _ = writeln!(
+        text,
+        "runs starting at the entropy search's floor: {}",
+        s.floor_starts
     );
     if let Some((d, c)) = s.worst {
         let _ = writeln!(
