@@ -1,0 +1,359 @@
+"""kelvin: planet envelope evolution (implicit Henyey code) from Python.
+
+The functions call the same library as the ``kelvin`` program: ``evolve`` writes the run
+directory ``kelvin evolve`` writes and reads it back, ``grid`` returns the table of
+``kelvin grid``. Keys are those of the TOML configuration (``kelvin.defaults()``), with units
+in their names: ``mass_mearth`` [M_earth], ``f_env`` (M_env/M_p), ``a_au`` [AU] or
+``flux_fearth`` [F_earth], ``core``, ``age_gyr`` [Gyr], ``mass_loss``, ``host_lsun`` [L_sun],
+``host_msun`` [M_sun]; any other key as ``section.key`` or, when one section has it, by name.
+"""
+
+from __future__ import annotations
+
+import io
+import json
+import os
+import shutil
+import tempfile
+import warnings
+import weakref
+from pathlib import Path
+from typing import Any, Dict, List, Mapping, Optional, Union
+
+import pandas as pd
+
+from . import _kelvin
+from ._kelvin import ConfigError, PhysicsError, RunDirError
+
+__version__ = _kelvin.version()
+
+__all__ = [
+    "ConfigError",
+    "PhysicsError",
+    "RunDirError",
+    "Track",
+    "evolve",
+    "read_run",
+    "grid",
+    "defaults",
+    "defaults_toml",
+    "eos",
+    "opacity",
+    "population",
+]
+
+DEFAULT_COLUMNS = ("radius_rearth", "mass_mearth", "f_env", "t_eff_k")
+
+PathLike = Union[str, "os.PathLike[str]"]
+
+_SUMMARY_KEYS = ("steps", "retries", "newton_iterations", "wall_time_s", "mass_lost_g")
+
+
+def _plain(d: Mapping[str, Any]) -> Dict[str, Any]:
+    """Path values as strings (TOML has no path type)."""
+    out: Dict[str, Any] = {}
+    for k, v in d.items():
+        if isinstance(v, os.PathLike):
+            v = os.fspath(v)
+        elif isinstance(v, Mapping):
+            v = _plain(v)
+        out[k] = v
+    return out
+
+
+# the numbers are the CSV's to the last digit: pandas >= 3 parses floats exactly by default,
+# older versions need float_precision="round_trip"
+_EXACT = {} if int(pd.__version__.split(".")[0]) >= 3 else {"float_precision": "round_trip"}
+
+
+def _read_csv(src: Any, **kw: Any) -> pd.DataFrame:
+    return pd.read_csv(src, **kw, **_EXACT)
+
+
+def _read_history(path: Path) -> pd.DataFrame:
+    # "# key = value" header lines first
+    return _read_csv(path, comment="#")
+
+
+def _read_header(path: Path) -> Dict[str, str]:
+    out: Dict[str, str] = {}
+    with open(path) as f:
+        for line in f:
+            if not line.startswith("# "):
+                break
+            k, _, v = line[2:].rstrip("\n").partition(" = ")
+            out[k] = v
+    return out
+
+
+def _read_profile(path: Path) -> pd.DataFrame:
+    # MESA format: header names, header values, blank line, column numbers, column names
+    return _read_csv(path, sep=r"\s+", skiprows=5)
+
+
+class Track:
+    """One evolution: ``history`` (DataFrame with history.csv's columns), ``profiles``
+    (DataFrames, read on demand), ``stop_reason``, ``summary`` (steps, retries,
+    newton_iterations, wall_time_s, mass_lost_g), ``config`` (the resolved configuration as
+    a dict; ``config_toml`` as TOML text), ``header`` (history.csv's provenance lines: EOS,
+    opacity, composition, constants) and ``write(dir)``."""
+
+    def __init__(self, run_dir: Path, config_toml: str, info: Mapping[str, Any], tmp: Optional[str] = None):
+        self._dir = Path(run_dir)
+        self._tmp = tmp
+        if tmp is not None:
+            self._cleanup = weakref.finalize(self, shutil.rmtree, tmp, True)
+        self.config_toml: str = config_toml
+        self.config: Dict[str, Any] = json.loads(_kelvin.config_json(config_toml, "config"))
+        self.stop_reason: str = str(info["stop_reason"])
+        self.summary: Dict[str, Any] = {k: info[k] for k in _SUMMARY_KEYS if k in info}
+        self.history: pd.DataFrame = _read_history(self._dir / "history.csv")
+        self.header: Dict[str, str] = _read_header(self._dir / "history.csv")
+        self._profiles: Optional[List[Optional[pd.DataFrame]]] = None
+
+    @property
+    def run_dir(self) -> Optional[Path]:
+        """The run directory the track was read from (None for an unwritten track)."""
+        return None if self._tmp is not None else self._dir
+
+    def _profile_files(self) -> List[Path]:
+        index = self._dir / "profiles.index"
+        files = []
+        for line in index.read_text().splitlines()[1:]:
+            parts = line.split()
+            if len(parts) >= 3:
+                files.append(self._dir / f"profile{parts[2]}.data")
+        return files
+
+    @property
+    def profiles(self) -> List[pd.DataFrame]:
+        """The profiles (initial model, each decade of age, the final age): one DataFrame
+        per profile with the columns of profile<N>.data, read on first use."""
+        files = self._profile_files()
+        if self._profiles is None:
+            self._profiles = [None] * len(files)
+        for i, f in enumerate(files):
+            if self._profiles[i] is None:
+                self._profiles[i] = _read_profile(f)
+        return [p for p in self._profiles if p is not None]
+
+    def write(self, dir: PathLike, overwrite: bool = False) -> Path:
+        """Writes the run directory ``kelvin evolve --out DIR`` writes (history.data,
+        history.csv, profiles, profiles.index, run.json, config.toml, checkpoint.bin), whole
+        or not at all; a directory that holds a run is replaced only with ``overwrite``."""
+        dst = Path(os.fspath(dir))
+        _kelvin.copy_run(str(self._dir), str(dst), overwrite, self.config_toml)
+        return dst
+
+    def __repr__(self) -> str:
+        last = self.history.iloc[-1] if len(self.history) else None
+        end = ""
+        if last is not None:
+            end = (
+                f", age {last['star_age']:.4e} yr, R = {last['radius_rearth']:.4f} R_earth, "
+                f"M = {last['mass_mearth']:.4f} M_earth, f_env = {last['f_env']:.5f}"
+            )
+        return f"<kelvin.Track {self.stop_reason}: {len(self.history)} rows{end}>"
+
+
+def evolve(
+    config: Union[None, PathLike, Mapping[str, Any]] = None,
+    *,
+    out: Optional[PathLike] = None,
+    overwrite: bool = False,
+    **keys: Any,
+) -> Track:
+    """Evolves one planet and returns its ``Track``.
+
+    ``config`` is a TOML file (as for ``kelvin evolve FILE``) or a dict (sections as dicts,
+    or ``"section.key"``, or flag names); keyword arguments override it as the CLI's flags
+    do: ``mass_mearth`` [M_earth], ``f_env`` [1], ``a_au`` [AU] or ``flux_fearth``
+    [F_earth], ``core`` ("rocky", "icerock", "icerock5050"), ``age_gyr`` [Gyr],
+    ``mass_loss`` (bool or "on"/"off"), ``host_lsun`` [L_sun], ``host_msun`` [M_sun],
+    ``preset``, ``checkpoint_every``; any other key by name (``bond_albedo=0.3``) or as
+    ``**{"atm.bond_albedo": 0.3}``.
+
+    With ``out``, the run directory is written there (as ``kelvin evolve --out``);
+    otherwise into a temporary directory removed with the track (``Track.write`` keeps it).
+
+    Raises ``ConfigError`` (a ValueError) for an invalid configuration, ``PhysicsError``
+    for a run that cannot start (e.g. no bound initial model), ``RunDirError`` when ``out``
+    cannot be written. Nothing is written when it raises.
+    """
+    path: Optional[str] = None
+    table: Optional[Dict[str, Any]] = None
+    if config is None:
+        pass
+    elif isinstance(config, (str, os.PathLike)):
+        path = os.fspath(config)
+    elif isinstance(config, Mapping):
+        table = _plain(config)
+    else:
+        raise TypeError(f"config must be a TOML path or a dict, not {type(config).__name__}")
+    overrides = _plain(keys)
+    if out is not None:
+        overrides["out"] = os.fspath(out)
+        if overwrite:
+            overrides["overwrite"] = True
+    resolved = _kelvin.resolve_config(path, table, overrides)
+    if out is not None:
+        run_dir = Path(os.fspath(out))
+        info = _kelvin.evolve_dir(resolved, str(run_dir), overwrite)
+        track = Track(run_dir, resolved, info)
+    else:
+        tmp = tempfile.mkdtemp(prefix="kelvin-")
+        try:
+            run_dir = Path(tmp) / "run"
+            info = _kelvin.evolve_dir(resolved, str(run_dir), False)
+            track = Track(run_dir, resolved, info, tmp=tmp)
+        except BaseException:
+            shutil.rmtree(tmp, ignore_errors=True)
+            raise
+    if track.stop_reason == "numerical_failure":
+        warnings.warn(
+            "the run ended in a numerical failure (the track holds the history up to then); "
+            "try smaller [controls] time-step targets",
+            RuntimeWarning,
+            stacklevel=2,
+        )
+    return track
+
+
+def read_run(dir: PathLike) -> Track:
+    """The ``Track`` of a run directory written by ``kelvin evolve`` (or ``Track.write``):
+    history.csv, config.toml, run.json."""
+    d = Path(os.fspath(dir))
+    for f in ("history.csv", "config.toml", "run.json"):
+        if not (d / f).is_file():
+            raise RunDirError(f"{d} is not a kelvin run directory (no {f})")
+    config_toml = (d / "config.toml").read_text()
+    info = json.loads((d / "run.json").read_text())
+    return Track(d, config_toml, info)
+
+
+def _spec_arg(spec: Union[PathLike, str, Mapping[str, Any]]):
+    if isinstance(spec, Mapping):
+        return _plain(spec), False
+    if isinstance(spec, os.PathLike):
+        return os.fspath(spec), True
+    if isinstance(spec, str):
+        is_text = "\n" in spec or ("[" in spec and not os.path.exists(spec))
+        return spec, not is_text
+    raise TypeError(f"spec must be a grid file, its TOML text or a dict, not {type(spec).__name__}")
+
+
+def grid_csv(
+    spec: Union[PathLike, str, Mapping[str, Any]],
+    jobs: Optional[int] = None,
+    progress: bool = True,
+    timing: bool = True,
+    shard: Optional[tuple] = None,
+) -> str:
+    """As ``grid``, the table as the CSV text ``kelvin grid`` writes to grid.csv."""
+    arg, is_path = _spec_arg(spec)
+    return _kelvin.grid_csv(arg, is_path, jobs, progress, timing, shard)
+
+
+def grid(
+    spec: Union[PathLike, str, Mapping[str, Any]],
+    jobs: Optional[int] = None,
+    progress: bool = True,
+    timing: bool = True,
+) -> pd.DataFrame:
+    """Runs a declared grid and returns the table ``kelvin grid`` writes (grid.csv): one
+    row per run and sample age, with run_id, the axis values, age_gyr, status, error,
+    stop_reason, steps, wall_s and the sampled history columns; a failed run is a row with
+    status "failed" and its reason in ``error``.
+
+    ``spec`` is a grid file, its TOML text, or a dict ``{"base": {...}, "axis": [{"key":
+    "mass_mearth", "values": [...]}, ...], "sample": {"ages_gyr": [...], "columns":
+    [...]}}``. The runs go in parallel on ``jobs`` threads (default: every core) with the
+    GIL released; the table does not depend on ``jobs``. ``progress`` shows a bar on a
+    terminal's stderr; ``timing=False`` leaves ``wall_s`` empty (``--no-timing``).
+    """
+    return _grid_frame(grid_csv(spec, jobs, progress, timing))
+
+
+def _planet_records(planets: Any) -> List[Dict[str, Any]]:
+    if isinstance(planets, pd.DataFrame):
+        if len(planets.columns) == 0:
+            raise ConfigError("planets: need at least one column (a config key)")
+        records = planets.to_dict("records")
+    else:
+        records = [dict(p) for p in planets]
+    return [_plain({str(k): v for k, v in r.items()}) for r in records]
+
+
+def population(
+    planets: Any,
+    ages_gyr: Any = (1.0, 5.0),
+    columns: Any = DEFAULT_COLUMNS,
+    jobs: Optional[int] = None,
+    timing: bool = True,
+    **config: Any,
+) -> pd.DataFrame:
+    """Evolves a population: each row of ``planets`` (a DataFrame, or a list of dicts) is
+    one planet, its columns config keys (``mass_mearth``, ``f_env``, ``a_au`` or
+    ``flux_fearth``, ``core``, ``section.key``, ...); ``config`` holds the keys every planet
+    shares. Returns a table in ``kelvin grid``'s layout: run_id (the planet's position), one
+    column per planet key (named ``section.key``), age_gyr, the ``columns`` sampled at
+    ``ages_gyr`` [Gyr], status, error, stop_reason, steps, wall_s; a planet that fails is a
+    row with its reason. Every planet is checked before the first runs; they run on
+    ``jobs`` threads (default: every core) with the GIL released."""
+    csv = _kelvin.population_csv(
+        _plain(config), _planet_records(planets), [float(a) for a in ages_gyr], list(columns), jobs, timing, 0
+    )
+    return _grid_frame(csv)
+
+
+def _grid_frame(csv: str) -> pd.DataFrame:
+    return _read_csv(io.StringIO(csv))
+
+
+def defaults() -> pd.DataFrame:
+    """Every configuration key: section, key, unit, default (a TOML literal; None when
+    unset) and meaning — what ``kelvin defaults`` prints."""
+    rows = _kelvin.defaults()
+    return pd.DataFrame(rows, columns=["section", "key", "unit", "default", "meaning"])
+
+
+def defaults_toml() -> str:
+    """The commented TOML ``kelvin defaults`` prints."""
+    return _kelvin.defaults_toml()
+
+
+def _vectorised(fn, a, b, *rest):
+    import numpy as np
+
+    x, y = np.broadcast_arrays(np.asarray(a, dtype=float), np.asarray(b, dtype=float))
+    names, cols = fn(x.ravel().tolist(), y.ravel().tolist(), *rest)
+    return {n: np.asarray(c, dtype=float).reshape(x.shape) for n, c in zip(names, cols)}
+
+
+def eos(
+    p_bar: Any,
+    t_k: Any,
+    y: float = 0.25,
+    z: float = 0.03,
+    eos: str = "scvh95",
+    metals: str = "as_helium",
+) -> Dict[str, Any]:
+    """The equation of state at pressures ``p_bar`` [bar] and temperatures ``t_k`` [K]
+    (numpy arrays, broadcast together), as ``kelvin eos --p-bar P --t-k T`` evaluates one
+    point: the direct mixture for helium and metal mass fractions ``y``, ``z``.
+
+    Returns a dict of arrays of the broadcast shape: ``p_dyn_cm2``, ``rho_cgs`` [g cm^-3],
+    ``s_kb`` [k_B/baryon], ``s_cgs`` [erg g^-1 K^-1], ``u_erg_g``, ``grad_ad``, ``chi_rho``,
+    ``chi_t``, ``c_p``, ``c_v`` [erg g^-1 K^-1], ``gamma1``, ``mu`` [m_u], ``frac_table``
+    (1 = tables, 0 = ideal gas). A point outside the EOS (or a non-positive input) is NaN.
+    """
+    return _vectorised(_kelvin.eos_eval, p_bar, t_k, float(y), float(z), eos, metals)
+
+
+def opacity(rho_cgs: Any, t_k: Any, y: float = 0.25, z: float = 0.03) -> Dict[str, Any]:
+    """The opacity of a run (the ``[kap]`` defaults: CR16's MESA r7623 blend of Freedman and
+    OPAL) at densities ``rho_cgs`` [g cm^-3] and temperatures ``t_k`` [K] (numpy arrays,
+    broadcast together): ``kappa_cm2_g`` [cm^2 g^-1], ``dlnkappa_dlnrho``,
+    ``dlnkappa_dlnt`` and ``frac_lowt`` (the low-temperature tables' share). A refused
+    point is NaN."""
+    return _vectorised(_kelvin.opacity_eval, rho_cgs, t_k, float(y), float(z))

@@ -1,0 +1,14 @@
+from typing import Any, Optional, Sequence
+
+import pandas as pd
+
+def run_population(
+    client: Any,
+    planets: pd.DataFrame,
+    ages_gyr: Sequence[float] = (1.0, 5.0),
+    columns: Sequence[str] = ...,
+    tasks: Optional[int] = None,
+    timing: bool = True,
+    **config: Any,
+) -> pd.DataFrame:
+    """kelvin.population over the workers of a dask.distributed Client: the same table."""
