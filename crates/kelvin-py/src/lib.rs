@@ -857,7 +857,9 @@ fn eos_eval(
                 kelvin::physics::composition(&cfg).map_err(|e| Failure::Config(e.to_string()))?;
             let e =
                 kelvin::physics::build_eos(&cfg).map_err(|e| Failure::Physics(e.to_string()))?;
-            let mut cols = vec![Vec::with_capacity(p_bar.len()); EOS_COLUMNS.len()];
+            let mut cols: Vec<Vec<f64>> = (0..EOS_COLUMNS.len())
+                .map(|_| Vec::with_capacity(p_bar.len()))
+                .collect();
             for (&p, &t) in p_bar.iter().zip(&t_k) {
                 let ok = p.is_finite() && p > 0.0 && t.is_finite() && t > 0.0;
                 let row = match ok.then(|| e.eval_pt(&comp, (p * 1.0e6).ln(), t.ln())) {
@@ -916,7 +918,8 @@ fn opacity_eval(
             let comp = kelvin::physics::composition(&cfg.eos)
                 .map_err(|e| Failure::Config(e.to_string()))?;
             let tables = SharedTables::load(&cfg).map_err(|e| Failure::Physics(e.to_string()))?;
-            let mut cols = vec![Vec::with_capacity(rho_cgs.len()); 4];
+            let mut cols: Vec<Vec<f64>> =
+                (0..4).map(|_| Vec::with_capacity(rho_cgs.len())).collect();
             for (&r, &t) in rho_cgs.iter().zip(&t_k) {
                 let ok = r.is_finite() && r > 0.0 && t.is_finite() && t > 0.0;
                 let row = match ok.then(|| tables.opacity.kappa(&comp, r.ln(), t.ln())) {
