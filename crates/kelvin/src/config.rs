@@ -133,7 +133,9 @@ pub struct PlanetConfig {
     /// L_core = 0 (no radiogenic heat, no heat capacity), as CR16 Table 1 (§3.1).
     pub core_luminosity: bool,
     /// Core mass–radius relation: "cr16_fits" (CR16's Rogers et al. 2011 power laws, FMB07
-    /// for the 50/50 core) or "rogers_v40_10pa" (the v40 table at P_ext = 10 Pa, rocky only).
+    /// for the 50/50 core), "rogers_v40_10pa" (the v40 table at P_ext = 10 Pa, rocky only),
+    /// "lineage_v40" (v40 for rocky cores, cr16_fits otherwise), "cr16_power_laws" (1.27 M^0.27
+    /// also for the 50/50 core) or "fmb07_eq7" (ice-bearing cores only).
     pub core_radius: String,
 }
 
@@ -149,7 +151,7 @@ impl Default for PlanetConfig {
             initial_luminosity_erg_s: None,
             initial_radius_rearth: None,
             core_luminosity: true,
-            core_radius: "cr16_fits".into(),
+            core_radius: "lineage_v40".into(),
         }
     }
 }
@@ -235,7 +237,7 @@ impl Documented for PlanetConfig {
         FieldDoc {
             key: "core_radius",
             unit: "-",
-            doc: "core mass-radius relation: cr16_fits (CR16 §2.1 fits of Rogers et al. 2011: rocky 0.97 M^0.28, icerock 1.27 M^0.27; icerock5050 Fortney, Marley & Barnes 2007 eqs. 7-8 with ice fraction 1/2) or rogers_v40_10pa (rocky cores only: the Rogers 'Planet model v40' table, 30% Fe/70% silicate, at P_ext = 10 Pa, as a public MESA driver of the CR16 code lineage reads it, physics_params.md §8d; monotone log M-log R interpolation, 0.1-100 M_earth, masses outside refused; 3.5% below 0.97 M^0.28 at 20 M_earth)",
+            doc: "core mass-radius relation: cr16_fits (CR16 §2.1 fits of Rogers et al. 2011: rocky 0.97 M^0.28, icerock 1.27 M^0.27; icerock5050 Fortney, Marley & Barnes 2007 eqs. 7-8 with ice fraction 1/2), rogers_v40_10pa (rocky cores only: the Rogers 'Planet model v40' table, 30% Fe/70% silicate, at P_ext = 10 Pa, as a public MESA driver of the CR16 code lineage reads it, physics_params.md §8d; monotone log M-log R interpolation, 0.1-100 M_earth, masses outside refused; 3.5% below 0.97 M^0.28 at 20 M_earth), lineage_v40 (the v40 table for rocky cores, cr16_fits for the others, whose lineage table is not public; what preset cr16_lineage sets), cr16_power_laws (CR16 §2.1's power laws for every core, 1.27 M^0.27 also for the 50/50 core) or fmb07_eq7 (ice-bearing cores only: FMB07 eq. 7 with ice fraction 0.67 for icerock, CR16 §2.1's 67% H2O, and 1/2 for icerock5050); default lineage_v40",
         },
     ];
 }
@@ -331,7 +333,7 @@ impl Default for HostConfig {
             luminosity_lsun: 1.0,
             mass_msun: 1.0,
             xuv_scaling: "solar".into(),
-            flux_unit: "iau2015".into(),
+            flux_unit: "sun5800k".into(),
         }
     }
 }
@@ -357,7 +359,7 @@ impl Documented for HostConfig {
         FieldDoc {
             key: "flux_unit",
             unit: "-",
-            doc: "the Sun behind L_sun (luminosity_lsun) and F_earth (planet.flux_fearth): iau2015 (IAU 2015 nominal L_sun = 3.828e33 erg/s, F_earth = L_sun/(4 pi AU^2) = 1.361e6 erg cm^-2 s^-1) or sun5800k (a public MESA driver of the CR16 code lineage, physics_params.md §8a: L_sun = 4 pi R_sun^2 sigma (5800 K)^4 = 3.906e33 erg/s with R_sun = 6.9598e10 cm; its orbits put 10 F_earth at 0.32 AU (AU = 1.496e13 cm), so F_earth = sigma 5800^4 (R_sun/AU)^2 / (10 x 0.32^2) = 1.356e6 erg cm^-2 s^-1)",
+            doc: "the Sun behind L_sun (luminosity_lsun) and F_earth (planet.flux_fearth): iau2015 (IAU 2015 nominal L_sun = 3.828e33 erg/s, F_earth = L_sun/(4 pi AU^2) = 1.361e6 erg cm^-2 s^-1) or sun5800k (a public MESA driver of the CR16 code lineage, physics_params.md §8a: L_sun = 4 pi R_sun^2 sigma (5800 K)^4 = 3.906e33 erg/s with R_sun = 6.9598e10 cm; its orbits put 10 F_earth at 0.32 AU (AU = 1.496e13 cm), so F_earth = sigma 5800^4 (R_sun/AU)^2 / (10 x 0.32^2) = 1.356e6 erg cm^-2 s^-1); default sun5800k, with the lineage's atmosphere (docs/decisions.md)",
         },
     ];
 }
@@ -438,14 +440,22 @@ pub struct AtmConfig {
     pub thermal_opacity: String,
 }
 
+/// The run defaults of the boundary are the CR16 lineage's evolve-phase atmosphere and
+/// irradiation (physics_params.md §8a–b; docs/decisions.md): κ_v = 1/300 cm² g⁻¹, the
+/// Rogers & Seager (2010) thermal opacity, A = 0.1, τ = 2/3. (The library's own
+/// `Guillot10Params::default()` keeps MESA's κ_v = 4e-3, the tables and A = 0.)
+pub const DEFAULT_KAPPA_V_CM2_G: f64 = 1.0 / 300.0;
+/// Default Bond albedo: the lineage's one constant for every planet (physics_params.md §8a).
+pub const DEFAULT_BOND_ALBEDO: f64 = 0.1;
+
 impl Default for AtmConfig {
     fn default() -> Self {
         let p = kelvin_planet::atm::Guillot10Params::default();
         Self {
             tau_boundary: p.tau_boundary,
-            kappa_v_cm2_g: p.kappa_v_cm2_g,
-            bond_albedo: p.bond_albedo,
-            thermal_opacity: p.thermal_opacity.name().into(),
+            kappa_v_cm2_g: DEFAULT_KAPPA_V_CM2_G,
+            bond_albedo: DEFAULT_BOND_ALBEDO,
+            thermal_opacity: kelvin_planet::ThermalOpacity::RogersSeager10.name().into(),
         }
     }
 }
@@ -461,17 +471,17 @@ impl Documented for AtmConfig {
         FieldDoc {
             key: "kappa_v_cm2_g",
             unit: "cm^2 g^-1",
-            doc: "visible opacity kappa_v of Guillot (2010) eq. 49 (MESA default atm_irradiated_kap_v)",
+            doc: "visible opacity kappa_v of Guillot (2010) eq. 49; default 1/300, the CR16 lineage's evolve inlist (1/column depth of 300 g cm^-2, physics_params.md §8b); MESA's atm_irradiated_kap_v is 4e-3",
         },
         FieldDoc {
             key: "bond_albedo",
             unit: "",
-            doc: "Bond albedo, T_eq^4 = (1 - A) F / (4 sigma); CR16's Fortney et al. (2007) values not located, 0 by default",
+            doc: "Bond albedo, T_eq^4 = (1 - A) F / (4 sigma); default 0.1, the one constant of the CR16 lineage's population driver (physics_params.md §8a; CR16 §2.2 cite Fortney et al. 2007, whose values were not located)",
         },
         FieldDoc {
             key: "thermal_opacity",
             unit: "-",
-            doc: "thermal opacity kappa_th of the boundary (tau_boundary = kappa_th P/g, gamma = kappa_v/kappa_th) and the atmosphere above it: tables (the [kap] opacities) or rogers_seager10 (Rogers & Seager 2010 fit, kappa_th = 10^-7.32 P^0.68 T^0.45 cm^2 g^-1, P in dyn cm^-2, T in K, as the fixed-tau boundary of a public MESA driver of the CR16 code lineage, physics_params.md §2d, §8b)",
+            doc: "thermal opacity kappa_th of the boundary (tau_boundary = kappa_th P/g, gamma = kappa_v/kappa_th) and the atmosphere above it: tables (the [kap] opacities) or rogers_seager10 (Rogers & Seager 2010 fit, kappa_th = 10^-7.32 P^0.68 T^0.45 cm^2 g^-1, P in dyn cm^-2, T in K, as the fixed-tau boundary of a public MESA driver of the CR16 code lineage, physics_params.md §2d, §8b); default rogers_seager10",
         },
     ];
 }
@@ -684,8 +694,8 @@ pub const PRESETS: &[Preset] = &[Preset {
         PresetSetting {
             section: "planet",
             key: "core_radius",
-            value: "\"rogers_v40_10pa\"",
-            source: "§8d: rocky core radius from the v40 table at P_ext = 10 Pa (rocky cores only)",
+            value: "\"lineage_v40\"",
+            source: "§8d: rocky core radius from the v40 table at P_ext = 10 Pa; the lineage's ice-rock table is not public, so other cores keep cr16_fits",
         },
         PresetSetting {
             section: "escape",
@@ -952,7 +962,7 @@ mod tests {
         assert_eq!(c.atm.kappa_v_cm2_g, 1.0 / 300.0);
         assert_eq!(c.atm.thermal_opacity, "rogers_seager10");
         assert_eq!(c.host.flux_unit, "sun5800k");
-        assert_eq!(c.planet.core_radius, "rogers_v40_10pa");
+        assert_eq!(c.planet.core_radius, "lineage_v40");
         assert_eq!(c.escape.xuv, "ribas05_unsaturated");
         assert_eq!(c.escape.formula, "lineage_energy_limited");
         assert_eq!(c.escape.efficiency, EscapeConfig::default().efficiency);
