@@ -297,6 +297,14 @@ pub fn validate(cfg: &Config) -> Result<(), ConfigError> {
     Ok(())
 }
 
+/// Core radius [R⊕] of a core of `core_mass_mearth` [M⊕] with the configuration's
+/// `planet.core` and `planet.core_radius` (what a run of this configuration uses).
+pub fn core_radius_rearth(cfg: &Config, core_mass_mearth: f64) -> Result<f64, BuildError> {
+    core_radius(&cfg.planet.core_radius)?
+        .radius_rearth(core_kind(cfg.planet.core), core_mass_mearth)
+        .map_err(|e| BuildError::Planet(e.to_string()))
+}
+
 /// The core composition of a configuration's `planet.core`.
 fn core_kind(core: CoreChoice) -> kelvin_planet::CoreKind {
     use kelvin_planet::CoreKind;

@@ -142,6 +142,7 @@ fn synthetic_samples(truth: &Table4, noise_dex: f64, rng: &mut Gauss) -> Vec<Fit
                 age_gyr: t,
                 radius_rearth: r_core + (r_clean - r_core) * 10f64.powf(noise),
                 core: CoreKindForFit::Rocky,
+                core_radius_rearth: None,
             }
         })
         .collect()

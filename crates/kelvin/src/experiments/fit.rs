@@ -540,6 +540,9 @@ pub struct FitSample {
     pub radius_rearth: f64,
     /// Core kind (sets R_core).
     pub core: CoreKindForFit,
+    /// The planet's own core radius [R⊕], when known (the run's `planet.core_radius`);
+    /// `None`: CR16's R_core law of [`CoreKindForFit::core_radius_rearth`].
+    pub core_radius_rearth: Option<f64>,
 }
 
 /// A least-squares fit of CR16 Eq. (5).
@@ -613,7 +616,11 @@ pub fn fit(samples: &[FitSample]) -> Result<FitResult, FitError> {
             n_out += 1;
             continue;
         }
-        let r_env = s.radius_rearth - core.core_radius_rearth(s.mass_mearth, s.f_env);
+        // R_env = R_p − R_core (CR16 §4.1), with the planet's own core where it is known.
+        let r_core = s
+            .core_radius_rearth
+            .unwrap_or_else(|| core.core_radius_rearth(s.mass_mearth, s.f_env));
+        let r_env = s.radius_rearth - r_core;
         if r_env <= 0.0 {
             n_below += 1;
             continue;

@@ -68,7 +68,7 @@ pub fn reproduce_table4(
             }
         }
     }
-    let tracks: Vec<(f64, f64, f64, Vec<Option<f64>>)> =
+    let tracks: Vec<(f64, f64, f64, Option<f64>, Vec<Option<f64>>)> =
         super::par_map(&planets, jobs, progress, |&(m, f, s)| {
             let mut cfg = base.clone();
             cfg.planet.mass_mearth = Some(m);
@@ -87,14 +87,15 @@ pub fn reproduce_table4(
                         .and_then(|v| v.iter().find(|(n, _)| n == "radius_rearth").map(|x| x.1))
                 })
                 .collect();
-            (m, f, s, radii)
+            let r_core = crate::physics::core_radius_rearth(&cfg, (1.0 - f) * m).ok();
+            (m, f, s, r_core, radii)
         })?;
     let mut samples = Vec::new();
     let mut csv = String::from(
         "mass_mearth,f_env,flux_fearth,age_gyr,radius_kelvin_rearth,radius_paper_fit_rearth\n",
     );
     let mut points = Vec::new();
-    for (m, f, s, radii) in &tracks {
+    for (m, f, s, r_core, radii) in &tracks {
         for (age, r) in AGES_GYR.iter().zip(radii) {
             let fit_r = predict_radius_rearth(&paper.coefficients, kind, *m, *f, *s, *age);
             let _ = writeln!(csv, "{m},{f},{s},{age},{},{fit_r}", r.unwrap_or(f64::NAN));
@@ -106,6 +107,7 @@ pub fn reproduce_table4(
                     age_gyr: *age,
                     radius_rearth: *r,
                     core: kind,
+                    core_radius_rearth: *r_core,
                 });
                 points.push(kelvin_plot::ComparisonPoint {
                     group: format!("{age} Gyr"),
