@@ -704,11 +704,9 @@ pub fn evolve_with_checkpoints(
             None => StopReason::EnvelopeUnbound {
                 age_yr: 0.0,
                 reason: match spec.initial {
-                    InitialState::Default => {
-                        UnboundReason::NoBoundStart(Box::new(prep.no_start_numbers(
-                            smallest_oversize.map(|(s, r)| (s, r / R_EARTH_CGS)),
-                        )))
-                    }
+                    InitialState::Default => UnboundReason::NoBoundStart(Box::new(
+                        prep.no_start_numbers(smallest_oversize.map(|(s, r)| (s, r / R_EARTH_CGS))),
+                    )),
                     _ => UnboundReason::NoStaticModel,
                 },
             },

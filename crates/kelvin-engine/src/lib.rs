@@ -41,9 +41,8 @@ pub use checkpoint::{Checkpoint, CHECKPOINT_FORMAT_VERSION};
 pub use controls::Controls;
 pub use error::{CheckpointError, EngineError, InputError, PhysicsError};
 pub use evolve::{
-    evolve, evolve_with_checkpoints, resume, HistoryRecorder, HistoryRow, NoStartNumbers, NullObserver,
-    Observer,
-    Profile, RunSummary, StepOutcome, StopReason, UnboundReason,
+    evolve, evolve_with_checkpoints, resume, HistoryRecorder, HistoryRow, NoStartNumbers,
+    NullObserver, Observer, Profile, RunSummary, StepOutcome, StopReason, UnboundReason,
 };
 pub use model::Model;
 pub use physics::{

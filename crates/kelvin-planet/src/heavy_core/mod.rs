@@ -156,9 +156,10 @@ impl CoreRadiusRelation {
         }
         match (self, kind) {
             (CoreRadiusRelation::Cr16Fits, _) => kind.radius_rearth(m),
-            (CoreRadiusRelation::RogersV40TenPa | CoreRadiusRelation::LineageV40, CoreKind::Rocky) => {
-                rogers_v40::RogersV40::embedded()?.radius_rearth(m)
-            }
+            (
+                CoreRadiusRelation::RogersV40TenPa | CoreRadiusRelation::LineageV40,
+                CoreKind::Rocky,
+            ) => rogers_v40::RogersV40::embedded()?.radius_rearth(m),
             (CoreRadiusRelation::LineageV40, _) => kind.radius_rearth(m),
             (CoreRadiusRelation::Cr16PowerLaws, CoreKind::Rocky) => {
                 Ok(rogers11::radius_rocky_rearth(m))
