@@ -120,3 +120,13 @@ def test_write_refuses_a_run_without_overwrite(tmp_path):
     assert (tmp_path / "r/history.csv").read_bytes() == before
     t.write(tmp_path / "r", overwrite=True)
     assert sorted(p.name for p in tmp_path.iterdir()) == ["r"]
+
+
+def test_evolve_releases_the_gil_for_threads():
+    from concurrent.futures import ThreadPoolExecutor
+
+    keys = [dict(mass_mearth=m, f_env=0.03, flux_fearth=30, age_gyr=1, mass_loss=False) for m in (4.0, 7.0)]
+    with ThreadPoolExecutor(2) as ex:
+        par = list(ex.map(lambda k: kelvin.evolve(**k), keys))
+    for k, t in zip(keys, par):
+        pd.testing.assert_frame_equal(t.history, kelvin.evolve(**k).history, check_exact=True)
