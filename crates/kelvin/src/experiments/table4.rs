@@ -120,7 +120,7 @@ pub fn reproduce_table4(
     }
     let complete = tracks
         .iter()
-        .filter(|t| t.3.last().is_some_and(|r| r.is_some()))
+        .filter(|t| t.4.last().is_some_and(|r| r.is_some()))
         .count();
     let result = fit(&samples).map_err(|e| ReproduceError::Reference {
         path: ref_label.clone(),
