@@ -111,11 +111,19 @@ fn a_planet_without_a_bound_envelope_exits_3_and_writes_nothing() {
         .unwrap();
     assert_eq!(o.status.code(), Some(3), "{}", stderr(&o));
     assert!(stderr(&o).contains("did not evolve"), "{}", stderr(&o));
-    // The message gives the numbers the search was held to: the Bondi radius at T_eq and
-    // the core radius (0.97 × 0.01^0.28 ≈ 0.27 R⊕, CR16 §2.1).
-    for part in ["R_Bondi = 0.", "R_Hill = ", "core radius 0.27 R_earth"] {
-        assert!(stderr(&o).contains(part), "{part}: {}", stderr(&o));
-    }
+    // The message gives the numbers the search was held to, and they show the reason: the
+    // Bondi radius at T_eq lies inside the core.
+    let msg = stderr(&o);
+    let number_after = |key: &str| -> f64 {
+        let rest = &msg[msg
+            .find(key)
+            .unwrap_or_else(|| panic!("no `{key}` in {msg}"))
+            + key.len()..];
+        rest.split_whitespace().next().unwrap().parse().unwrap()
+    };
+    let (r_bondi, r_core) = (number_after("R_Bondi = "), number_after("core radius "));
+    assert!(r_bondi < r_core && r_core < 0.3, "{msg}");
+    assert!(msg.contains("R_Hill = "), "{msg}");
     assert!(!out.exists(), "a run without a step left {}", out.display());
     assert_eq!(
         std::fs::read_dir(&d).unwrap().count(),

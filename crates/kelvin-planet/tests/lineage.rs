@@ -377,3 +377,24 @@ fn core_relation_choices_follow_their_sources() {
     }
     assert_eq!(CoreRadiusRelation::from_name("fmb07"), None);
 }
+
+/// `lineage_v40` continues the table beyond 0.1–100 M⊕ with CR16's R ∝ M^0.28 from its end
+/// points (continuous there); `rogers_v40_10pa` refuses those masses.
+#[test]
+fn lineage_v40_continues_the_table_with_cr16_exponent() {
+    let v40 = RogersV40::embedded().unwrap();
+    let l = CoreRadiusRelation::LineageV40;
+    for (m, end) in [(0.01, 0.1), (0.05, 0.1), (200.0, 100.0), (1000.0, 100.0)] {
+        let r = l.radius_rearth(CoreKind::Rocky, m).unwrap();
+        let want = v40.radius_rearth(end).unwrap() * (m / end).powf(0.28);
+        assert!((r / want - 1.0).abs() < 1e-12, "{m}: {r} vs {want}");
+    }
+    for m in [0.1, 100.0] {
+        let inside = l.radius_rearth(CoreKind::Rocky, m).unwrap();
+        assert_eq!(inside, v40.radius_rearth(m).unwrap());
+    }
+    assert!(matches!(
+        CoreRadiusRelation::RogersV40TenPa.radius_rearth(CoreKind::Rocky, 0.05),
+        Err(CoreError::OutOfDomain { .. })
+    ));
+}

@@ -91,7 +91,8 @@ pub enum CoreRadiusRelation {
     #[serde(rename = "rogers_v40_10pa")]
     RogersV40TenPa,
     /// The lineage's cores as far as they are public: the v40 table (P_ext = 10 Pa) for the
-    /// rocky core, CR16's fits for the others (the lineage's ice–rock table is not public,
+    /// rocky core (continued beyond 0.1–100 M⊕ with CR16's exponent 0.28), CR16's fits for
+    /// the others (the lineage's ice–rock table is not public,
     /// physics_params.md §8d). What `preset = "cr16_lineage"` sets.
     #[serde(rename = "lineage_v40")]
     LineageV40,
@@ -156,10 +157,10 @@ impl CoreRadiusRelation {
         }
         match (self, kind) {
             (CoreRadiusRelation::Cr16Fits, _) => kind.radius_rearth(m),
-            (
-                CoreRadiusRelation::RogersV40TenPa | CoreRadiusRelation::LineageV40,
-                CoreKind::Rocky,
-            ) => rogers_v40::RogersV40::embedded()?.radius_rearth(m),
+            (CoreRadiusRelation::RogersV40TenPa, CoreKind::Rocky) => {
+                rogers_v40::RogersV40::embedded()?.radius_rearth(m)
+            }
+            (CoreRadiusRelation::LineageV40, CoreKind::Rocky) => lineage_v40_rocky_rearth(m),
             (CoreRadiusRelation::LineageV40, _) => kind.radius_rearth(m),
             (CoreRadiusRelation::Cr16PowerLaws, CoreKind::Rocky) => {
                 Ok(rogers11::radius_rocky_rearth(m))
@@ -177,6 +178,21 @@ impl CoreRadiusRelation {
     pub fn from_name(name: &str) -> Option<Self> {
         Self::ALL.into_iter().find(|r| r.name() == name)
     }
+}
+
+/// The rocky core of `lineage_v40` [R⊕]: the v40 table inside its 0.1–100 M⊕, and beyond
+/// either end CR16's exponent (R ∝ M^0.28, §2.1) continued from the table's end point, so the
+/// default covers every core mass continuously (the table's own range is refused by
+/// `rogers_v40_10pa`).
+fn lineage_v40_rocky_rearth(mass_mearth: f64) -> Result<f64, CoreError> {
+    let t = rogers_v40::RogersV40::embedded()?;
+    let masses = t.masses_mearth();
+    let (lo, hi) = match (masses.first(), masses.last()) {
+        (Some(&lo), Some(&hi)) => (lo, hi),
+        _ => return t.radius_rearth(mass_mearth),
+    };
+    let end = mass_mearth.clamp(lo, hi);
+    Ok(t.radius_rearth(end)? * (mass_mearth / end).powf(rogers11::ROCKY_EXPONENT))
 }
 
 /// Checks one scalar argument.

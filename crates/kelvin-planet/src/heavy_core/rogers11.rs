@@ -8,9 +8,12 @@
 //! are power laws and are evaluated for any positive mass, without compression by the
 //! envelope (CR16 §2.4 neglect it).
 
+/// Exponent of the rocky core's mass–radius power law (CR16 §2.1).
+pub const ROCKY_EXPONENT: f64 = 0.28;
+
 /// Rocky core radius [R⊕] for mass [M⊕]: 0.97 M^0.28 (CR16 §2.4, Rogers et al. 2011).
 pub fn radius_rocky_rearth(mass_mearth: f64) -> f64 {
-    0.97 * mass_mearth.powf(0.28)
+    0.97 * mass_mearth.powf(ROCKY_EXPONENT)
 }
 
 /// Ice–rock core radius [R⊕] for mass [M⊕]: 1.27 M^0.27 (CR16 §2.4, Rogers et al. 2011).
