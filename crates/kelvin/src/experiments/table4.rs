@@ -38,6 +38,10 @@ pub struct Table4Outcome {
     pub markdown: String,
 }
 
+/// One Table 4 track: (M_p [M⊕], f_env, flux [F⊕], its core radius [R⊕], radius at each of
+/// `AGES_GYR` [R⊕]).
+type Table4Track = (f64, f64, f64, Option<f64>, Vec<Option<f64>>);
+
 /// Runs the grid for one core kind and refits; writes `DIR/table4_<core>.{csv,md}` and a
 /// figure of kelvin's radii against the paper's fit.
 pub fn reproduce_table4(
@@ -68,28 +72,27 @@ pub fn reproduce_table4(
             }
         }
     }
-    let tracks: Vec<(f64, f64, f64, Option<f64>, Vec<Option<f64>>)> =
-        super::par_map(&planets, jobs, progress, |&(m, f, s)| {
-            let mut cfg = base.clone();
-            cfg.planet.mass_mearth = Some(m);
-            cfg.planet.f_env = Some(f);
-            cfg.planet.flux_fearth = Some(s);
-            cfg.planet.a_au = None;
-            cfg.planet.core = core;
-            cfg.run.age_gyr = 10.0;
-            cfg.run.mass_loss = false;
-            let mut smp = Sampler::new(AGES_GYR.iter().map(|a| a * 1.0e9).collect());
-            let ok = evolve_in_memory(&cfg, &tables, &mut smp).is_ok();
-            let radii = (0..AGES_GYR.len())
-                .map(|i| {
-                    ok.then(|| smp.values_at(i))
-                        .flatten()
-                        .and_then(|v| v.iter().find(|(n, _)| n == "radius_rearth").map(|x| x.1))
-                })
-                .collect();
-            let r_core = crate::physics::core_radius_rearth(&cfg, (1.0 - f) * m).ok();
-            (m, f, s, r_core, radii)
-        })?;
+    let tracks: Vec<Table4Track> = super::par_map(&planets, jobs, progress, |&(m, f, s)| {
+        let mut cfg = base.clone();
+        cfg.planet.mass_mearth = Some(m);
+        cfg.planet.f_env = Some(f);
+        cfg.planet.flux_fearth = Some(s);
+        cfg.planet.a_au = None;
+        cfg.planet.core = core;
+        cfg.run.age_gyr = 10.0;
+        cfg.run.mass_loss = false;
+        let mut smp = Sampler::new(AGES_GYR.iter().map(|a| a * 1.0e9).collect());
+        let ok = evolve_in_memory(&cfg, &tables, &mut smp).is_ok();
+        let radii = (0..AGES_GYR.len())
+            .map(|i| {
+                ok.then(|| smp.values_at(i))
+                    .flatten()
+                    .and_then(|v| v.iter().find(|(n, _)| n == "radius_rearth").map(|x| x.1))
+            })
+            .collect();
+        let r_core = crate::physics::core_radius_rearth(&cfg, (1.0 - f) * m).ok();
+        (m, f, s, r_core, radii)
+    })?;
     let mut samples = Vec::new();
     let mut csv = String::from(
         "mass_mearth,f_env,flux_fearth,age_gyr,radius_kelvin_rearth,radius_paper_fit_rearth\n",
