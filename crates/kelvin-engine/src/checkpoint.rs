@@ -18,7 +18,7 @@ use serde::{Deserialize, Serialize};
 
 /// Version of the binary form written by [`Checkpoint::to_bytes`]; [`Checkpoint::from_bytes`]
 /// reads only this version.
-pub const CHECKPOINT_FORMAT_VERSION: u32 = 1;
+pub const CHECKPOINT_FORMAT_VERSION: u32 = 2;
 
 const MAGIC: [u8; 8] = *b"KELVINCP";
 const HEADER_LEN: usize = 16;

@@ -5,6 +5,10 @@ use crate::mlt::{Convection, MLT_ALPHA_DEFAULT};
 use kelvin_api::docs::{Documented, FieldDoc};
 use serde::{Deserialize, Serialize};
 
+/// Largest step ratio Δt_n/Δt_{n−1} allowed with BDF2, below its zero-stability bound
+/// 1 + √2 ≈ 2.414 (Grigorieff 1983).
+pub const BDF2_MAX_STEP_RATIO: f64 = 2.4;
+
 /// Numerical controls: mesh, Newton, time steps, retries, mass loss, stops, output cadence.
 ///
 /// `Default` gives the values kelvin uses to reproduce CR16; every field is documented in
@@ -38,6 +42,8 @@ pub struct Controls {
     pub dt_initial_yr: f64,
     /// Largest time step [yr].
     pub dt_max_yr: f64,
+    /// Time discretisation of the energy equation's T ds/dt (and the core's c_v dT/dt).
+    pub time_integrator: TimeIntegrator,
     /// Largest time step as a fraction of the current age.
     pub dt_max_age_fraction: f64,
     /// Largest growth factor of the time step from one step to the next.
@@ -97,6 +103,29 @@ pub struct Controls {
     pub mlt_alpha: f64,
 }
 
+/// Time discretisation of the energy equation's T ds/dt and of the core's c_v M_c dT/dt.
+#[derive(Debug, Clone, Copy, Default, PartialEq, Eq, Serialize, Deserialize)]
+#[serde(rename_all = "snake_case")]
+pub enum TimeIntegrator {
+    /// Variable-step BDF2 (Hairer & Wanner 1996, §III.5; zero-stable for step ratios below
+    /// 1 + √2, and `dt_max_growth` is validated below that): second order in Δt. The first
+    /// step of a run, with no step before it, is backward Euler.
+    #[default]
+    Bdf2,
+    /// Backward Euler: first order in Δt (kelvin's integrator before issue 15).
+    BackwardEuler,
+}
+
+impl TimeIntegrator {
+    /// The config name (`"bdf2"`, `"backward_euler"`).
+    pub fn name(self) -> &'static str {
+        match self {
+            Self::Bdf2 => "bdf2",
+            Self::BackwardEuler => "backward_euler",
+        }
+    }
+}
+
 impl Default for Controls {
     fn default() -> Self {
         Self {
@@ -112,10 +141,11 @@ impl Default for Controls {
             newton_max_dln: 0.3,
             dt_initial_yr: 1.0,
             dt_max_yr: 1.0e9,
-            dt_max_age_fraction: 0.15,
+            time_integrator: TimeIntegrator::Bdf2,
+            dt_max_age_fraction: 0.3,
             dt_max_growth: 1.5,
             dt_target_dln_t: 0.03,
-            dt_target_dln_r: 0.01,
+            dt_target_dln_r: 0.015,
             dt_target_dl: 0.1,
             dt_target_dm_env: 0.05,
             dt_redo_ratio: 3.0,
@@ -154,6 +184,7 @@ impl Documented for Controls {
         FieldDoc { key: "newton_max_dln", unit: "", doc: "largest change of a log variable in one Newton iteration" },
         FieldDoc { key: "dt_initial_yr", unit: "yr", doc: "first time step" },
         FieldDoc { key: "dt_max_yr", unit: "yr", doc: "largest time step" },
+        FieldDoc { key: "time_integrator", unit: "", doc: "time discretisation of T ds/dt: \"bdf2\" (second order, variable step) or \"backward_euler\" (first order)" },
         FieldDoc { key: "dt_max_age_fraction", unit: "", doc: "largest time step as a fraction of the age" },
         FieldDoc { key: "dt_max_growth", unit: "", doc: "largest growth factor of dt between steps" },
         FieldDoc { key: "dt_target_dln_t", unit: "", doc: "target largest |Δ ln T| over the zones per step" },
@@ -248,6 +279,14 @@ impl Controls {
                 field: "dt_max_growth",
                 value: self.dt_max_growth,
                 reason: "must be > 1",
+            });
+        }
+        if self.time_integrator == TimeIntegrator::Bdf2 && self.dt_max_growth >= BDF2_MAX_STEP_RATIO
+        {
+            return Err(InputError::OutOfRange {
+                field: "dt_max_growth",
+                value: self.dt_max_growth,
+                reason: "must be < 2.4 with time_integrator = \"bdf2\" (zero stability needs step ratios below 1 + √2)",
             });
         }
         if !(self.dt_retry_factor > 0.0 && self.dt_retry_factor < 1.0) {

@@ -1,7 +1,8 @@
-//! The evolution loop: initial model, backward-Euler steps with retries, mass loss, stops.
+//! The evolution loop: initial model, BDF2 (or backward-Euler) steps with retries, mass loss,
+//! stops.
 
 use crate::checkpoint::Checkpoint;
-use crate::controls::Controls;
+use crate::controls::{Controls, TimeIntegrator};
 use crate::error::{EngineError, InputError, PhysicsError};
 use crate::initial::{self, Setup, StaticFailure, StaticModel};
 use crate::model::Model;
@@ -1105,6 +1106,9 @@ pub(crate) struct LoopState {
     pub(crate) sys: System,
     /// Zone entropies of `model` (s⁰ of the next step).
     pub(crate) s_prev: Vec<f64>,
+    /// The last step's entropy change of each zone of `model`, s⁰ − s⁻¹ (zeros before the
+    /// first step): what BDF2 needs of the step before.
+    pub(crate) ds_prev: Vec<f64>,
     /// The model before the last accepted step and that step's Δt (see [`predict`]).
     pub(crate) previous: Option<(Model, f64)>,
     /// Δt of the next attempt before its limits [s].
@@ -1179,6 +1183,7 @@ fn initial_state(
     Ok(LoopState {
         model,
         sys,
+        ds_prev: vec![0.0; s_prev.len()],
         s_prev,
         previous: None,
         dt: c.dt_initial_yr * YEAR_S,
@@ -1217,6 +1222,7 @@ fn evolve_from(
         mut model,
         mut sys,
         mut s_prev,
+        mut ds_prev,
         mut previous,
         mut dt,
         mut steps,
@@ -1245,6 +1251,7 @@ fn evolve_from(
                 model: model.clone(),
                 sys: sys.clone(),
                 s_prev: s_prev.clone(),
+                ds_prev: ds_prev.clone(),
                 previous: previous.clone(),
                 dt,
                 steps,
@@ -1277,6 +1284,8 @@ fn evolve_from(
             regime: EscapeRegime::None,
         };
         let fx = f_xuv(phys, &run.orbit, model.age_s)?;
+        // The escape model's input at the start of the step (the state Ṁ is explicit in).
+        let mut escape_input: Option<EscapeInput> = None;
         if mass_loss_on && model.age_s >= c.mass_loss_start_yr * YEAR_S * (1.0 - 1e-12) {
             if let Some(esc) = &phys.escape {
                 let b = &sys.boundary;
@@ -1293,6 +1302,7 @@ fn evolve_from(
                     l_int_erg_s: model.l[0],
                     t_eq_k: b.t_eq_k,
                 };
+                escape_input = Some(input);
                 rate = match esc.rate(&input) {
                     Ok(r) => r,
                     Err(PhysicsError::RocheLobeOverflow { .. }) => {
@@ -1314,20 +1324,42 @@ fn evolve_from(
             }
         }
         let m_env = model.m_env_g();
-        let raw_slope = match prev_rate {
-            Some((m_old, age_old)) if rate.mdot_g_s > 0.0 && m_old > 0.0 => {
-                (rate.mdot_g_s - m_old) / (model.age_s - age_old).max(1.0)
+        // Ṁ's change from the planet's state over the last step, at fixed forcing: the rate
+        // of this state at the previous step's age and XUV flux minus that step's rate.
+        let raw_slope = match (prev_rate, escape_input) {
+            (Some((m_old, age_old)), Some(input)) if rate.mdot_g_s > 0.0 && m_old > 0.0 => {
+                let m_then = rate_at_age(phys, &run.orbit, &input, age_old)?;
+                (m_then - m_old) / (model.age_s - age_old).max(1.0)
             }
             _ => 0.0,
         };
         let slope = trend_slope(raw_slope, prev_slope);
         let rate_now = rate;
+        let mean_rate = |dt: f64| -> Result<f64, PhysicsError> {
+            match escape_input {
+                Some(input) if rate_now.mdot_g_s > 0.0 => {
+                    step_mean_rate(phys, &run.orbit, &input, rate_now.mdot_g_s, slope, dt)
+                }
+                _ => Ok(rate_now.mdot_g_s),
+            }
+        };
         if rate.mdot_g_s > 0.0 {
             dt = dt.min(c.dt_target_dm_env * m_env / rate.mdot_g_s);
             // Stripping within this step?
             let m_p = model.m_total_g();
             let dm_needed = (m_env - c.strip_f_env * m_p) / (1.0 - c.strip_f_env);
-            let mdot_eff = extrapolated_rate(rate.mdot_g_s, slope, dt);
+            // The last wisp: an envelope that Ṁ removes within STRIP_ENDGAME_AGE_FRACTION
+            // of the age is stripped at the age its mean rate gives, instead of in ever
+            // smaller steps of `dt_target_dm_env` of what is left.
+            let t_left = dm_needed / rate.mdot_g_s;
+            if t_left < STRIP_ENDGAME_AGE_FRACTION * model.age_s {
+                let mdot_eff = mean_rate(t_left)?;
+                mass_lost += dm_needed;
+                break StopReason::EnvelopeStripped {
+                    age_yr: (model.age_s + dm_needed / mdot_eff) / YEAR_S,
+                };
+            }
+            let mdot_eff = mean_rate(dt)?;
             if mdot_eff * dt >= dm_needed {
                 let t_strip = dm_needed / mdot_eff;
                 mass_lost += dm_needed;
@@ -1335,6 +1367,12 @@ fn evolve_from(
                     age_yr: (model.age_s + t_strip) / YEAR_S,
                 };
             }
+        }
+        // A step does not cross the age at which mass loss starts: the explicit Ṁ of the
+        // first mass-loss step is then taken at that age, whatever the step control.
+        let t_ml = c.mass_loss_start_yr * YEAR_S;
+        if mass_loss_on && model.age_s < t_ml * (1.0 - 1e-12) && model.age_s + dt > t_ml {
+            dt = t_ml - model.age_s;
         }
         // Not beyond the requested age.
         let remaining = run.max_age_s - model.age_s;
@@ -1353,7 +1391,7 @@ fn evolve_from(
         let mut use_predictor = previous.is_some();
         let outcome = loop {
             rate = EscapeRate {
-                mdot_g_s: extrapolated_rate(rate_now.mdot_g_s, slope, dt),
+                mdot_g_s: mean_rate(dt)?,
                 ..rate_now
             };
             let pred = if use_predictor {
@@ -1364,7 +1402,8 @@ fn evolve_from(
             let res = attempt_step(
                 run,
                 &model,
-                &s_prev,
+                (&s_prev, &ds_prev),
+                previous.as_ref(),
                 &sys,
                 dt,
                 rate,
@@ -1374,7 +1413,7 @@ fn evolve_from(
                 use_predictor,
             );
             match res {
-                Ok((trial, trial_sys, it, dm_removed, ratio)) => {
+                Ok((trial, trial_sys, it, dm_removed, ratio, s_before)) => {
                     iters_here += it;
                     // A change that did not shrink when Δt was cut (to under half) is not a
                     // time-discretisation error (e.g. the response of the outer layers to the
@@ -1394,7 +1433,7 @@ fn evolve_from(
                         }
                         continue;
                     }
-                    break Ok((trial, trial_sys, dm_removed, ratio));
+                    break Ok((trial, trial_sys, dm_removed, ratio, s_before));
                 }
                 Err(fail) => {
                     if fail.domain {
@@ -1424,7 +1463,7 @@ fn evolve_from(
             }
         };
         total_iters += iters_here;
-        let (trial, trial_sys, dm_removed, ratio) = match outcome {
+        let (trial, trial_sys, dm_removed, ratio, s_before) = match outcome {
             Ok(x) => x,
             Err(reason) => {
                 // Classify the failure (ENGINE decisions: every stop carries a reason).
@@ -1464,14 +1503,27 @@ fn evolve_from(
         // Accept.
         prev_rate = Some((rate_now.mdot_g_s, model.age_s));
         prev_slope = raw_slope;
+        let out_before = model.l[0] - stats_l_radio(run, &model)?;
+        let l_before = model.l[0];
         previous = Some((std::mem::replace(&mut model, trial), dt));
         sys = trial_sys;
         s_prev = sys.zones.iter().map(|z| z.s).collect();
+        ds_prev = s_prev.iter().zip(&s_before).map(|(s, s0)| s - s0).collect();
         mass_lost += dm_removed;
         steps += 1;
-        // Backward Euler: the step's energy loss uses end-of-step luminosities.
-        e_out += (model.l[0] - stats_l_radio(run, &model)?) * dt;
-        e_scale += model.l[0].abs() * dt;
+        // The step's energy loss in the integrator's order: end-of-step luminosities for
+        // backward Euler, the trapezoid for BDF2.
+        let out_now = model.l[0] - stats_l_radio(run, &model)?;
+        match c.time_integrator {
+            TimeIntegrator::BackwardEuler => {
+                e_out += out_now * dt;
+                e_scale += model.l[0].abs() * dt;
+            }
+            TimeIntegrator::Bdf2 => {
+                e_out += 0.5 * (out_now + out_before) * dt;
+                e_scale += 0.5 * (model.l[0].abs() + l_before.abs()) * dt;
+            }
+        }
         let stats = StepStats {
             mdot: rate,
             f_xuv: fx,
@@ -1533,6 +1585,7 @@ fn evolve_from(
         model,
         sys,
         s_prev,
+        ds_prev,
         previous,
         dt,
         steps,
@@ -1571,6 +1624,13 @@ fn emit(observer: &mut dyn Observer, c: &Controls, row: &HistoryRow, model: &Mod
 /// at most this fraction of the age).
 const STRIP_EXTRAPOLATION_AGE_FRACTION: f64 = 0.05;
 
+/// An envelope that the current Ṁ removes (down to `strip_f_env`) within this fraction of
+/// the age ends the run as [`StopReason::EnvelopeStripped`] at the age its step-mean rate
+/// gives. With Ṁ changing by ~10 % over that time the stripping age is then uncertain by
+/// ~0.1 % of the age; the benchmark track (5 M⊕, 2 %, 0.1 AU) took 50 of its ~300 steps,
+/// at f_env < 1.4 × 10⁻⁵, for its last 3.5 Myr.
+const STRIP_ENDGAME_AGE_FRACTION: f64 = 0.01;
+
 /// Mean molecular weight of the H/He gas in the Bondi radius (molecular, solar-like).
 const BONDI_MU: f64 = 2.35;
 
@@ -1594,6 +1654,47 @@ const DT_MIN_AGE_FRACTION: f64 = 1e-12;
 
 /// Bounds of the extrapolated mass-loss rate relative to the rate at the start of the step.
 const MDOT_EXTRAPOLATION_BOUNDS: (f64, f64) = (0.5, 1.5);
+
+/// The escape rate of the state `input` at another age, with the host's XUV flux of that age
+/// [g s⁻¹].
+fn rate_at_age(
+    phys: &Physics,
+    orbit: &Orbit,
+    input: &EscapeInput,
+    age_s: f64,
+) -> Result<f64, PhysicsError> {
+    let Some(esc) = &phys.escape else {
+        return Ok(0.0);
+    };
+    let at = EscapeInput {
+        age_s,
+        f_xuv_erg_cm2_s: f_xuv(phys, orbit, age_s)?,
+        ..*input
+    };
+    Ok(esc.rate(&at)?.mdot_g_s)
+}
+
+/// The mass-loss rate averaged over a step of length `dt` [g s⁻¹]: the forcing's part (the
+/// host's XUV flux and the age, at the state of the start of the step) by Simpson's rule
+/// over the step, plus the state's part extrapolated linearly with `state_slope` (the
+/// change of Ṁ from the planet's state over the previous step, see [`extrapolated_rate`]).
+/// The forcing is known at any age, so it is integrated rather than extrapolated: a linear
+/// extrapolation of the whole Ṁ from the step before misses the curvature of F_XUV ∝ t^−1.23
+/// by 4 % of Ṁ at Δt = 0.15 t and 16 % at 0.3 t.
+fn step_mean_rate(
+    phys: &Physics,
+    orbit: &Orbit,
+    input: &EscapeInput,
+    mdot_now: f64,
+    state_slope: f64,
+    dt: f64,
+) -> Result<f64, PhysicsError> {
+    let t = input.age_s;
+    let mid = rate_at_age(phys, orbit, input, t + 0.5 * dt)?;
+    let end = rate_at_age(phys, orbit, input, t + dt)?;
+    let forcing_mean = (mdot_now + 4.0 * mid + end) / 6.0;
+    Ok(extrapolated_rate(forcing_mean, state_slope, dt))
+}
 
 /// The mass-loss rate averaged over a step of length `dt`, extrapolated linearly from the
 /// rate at the start of the step and its slope over the previous step (second-order
@@ -1685,7 +1786,9 @@ fn change_ratio(c: &Controls, old: &Model, new: &Model, dm_removed: f64, l_floor
 /// T_b⁴ by about 1 % of the irradiation term (Guillot 2010 eq. 49).
 const L_CHANGE_FLOOR_IRRADIATION: f64 = 1e-2;
 
-type Attempt = (Model, System, usize, f64, f64);
+/// An accepted attempt: the model, its structure, Newton iterations, mass removed, change
+/// ratio, and the start-of-step entropies s⁰ mapped onto the new zones.
+type Attempt = (Model, System, usize, f64, f64, Vec<f64>);
 
 /// Why an attempted step failed.
 #[derive(Debug)]
@@ -1721,7 +1824,7 @@ impl StepFailure {
 }
 
 /// Largest relative change of a face's L that [`predict`] extrapolates.
-const PREDICTOR_MAX_DL_FRACTION: f64 = 0.1;
+const PREDICTOR_MAX_DL_FRACTION: f64 = 0.3;
 
 /// Largest Δt ratio over which [`predict`] extrapolates.
 const PREDICTOR_MAX_DT_RATIO: f64 = 2.0;
@@ -1757,7 +1860,8 @@ fn predict(trial: &mut Model, model: &Model, before: &Model, dt_ratio: f64) {
 fn attempt_step(
     run: &Run<'_>,
     model: &Model,
-    s_prev: &[f64],
+    (s_prev, ds_prev): (&[f64], &[f64]),
+    before: Option<&(Model, f64)>,
     sys: &System,
     dt: f64,
     rate: EscapeRate,
@@ -1770,14 +1874,15 @@ fn attempt_step(
     let phys = run.phys;
     let mut trial = model.clone();
     let mut sp = s_prev.to_vec();
+    let mut dsp = ds_prev.to_vec();
     let mut removed = 0.0;
     if rate.mdot_g_s > 0.0 {
-        removed = remesh::remove_mass(&mut trial, &mut sp, rate.mdot_g_s * dt);
+        removed = remesh::remove_mass(&mut trial, (&mut sp, &mut dsp), rate.mdot_g_s * dt);
         remesh::rebalance_pressure(&mut trial, sys.boundary.ln_p.exp());
     }
     remesh::remesh(
         &mut trial,
-        &mut sp,
+        (&mut sp, &mut dsp),
         phys,
         comp,
         sys.boundary.ln_p,
@@ -1802,6 +1907,24 @@ fn attempt_step(
         .map_err(|e| StepFailure::physics("core", &e))?;
     let fb = f_bol(phys, &run.orbit, trial.age_s).map_err(|e| StepFailure::physics("host", &e))?;
     let t_base_prev = model.ln_t[model.n() - 1].exp();
+    // The time derivative, dy/dt ≈ (y − y*)/Δt_eff: y* = y⁰ and Δt_eff = Δt for backward
+    // Euler; for variable-step BDF2 with ω = Δt/Δt⁻¹ (Hairer & Wanner 1996, §III.5),
+    // dy/dt ≈ [(1+2ω)/(1+ω) (y − y⁰) − ω²/(1+ω) (y⁰ − y⁻¹)]/Δt, i.e.
+    // y* = y⁰ + ω²/(1+2ω) (y⁰ − y⁻¹) and Δt_eff = Δt (1+ω)/(1+2ω).
+    let (dt_eff, s_star, t_base_star) = match (c.time_integrator, before) {
+        (TimeIntegrator::Bdf2, Some((old, dt_old))) => {
+            let w = dt / dt_old;
+            let a = w * w / (1.0 + 2.0 * w);
+            let t_old = old.ln_t[old.n() - 1].exp();
+            let s_star: Vec<f64> = sp.iter().zip(&dsp).map(|(s, d)| s + a * d).collect();
+            (
+                dt * (1.0 + w) / (1.0 + 2.0 * w),
+                s_star,
+                t_base_prev + a * (t_base_prev - t_old),
+            )
+        }
+        _ => (dt, sp.clone(), t_base_prev),
+    };
     let l_scale = model.l[0]
         .abs()
         .max(sys.l_core.abs())
@@ -1815,9 +1938,9 @@ fn attempt_step(
         albedo: run.spec.bond_albedo,
         l_scale,
         mode: Mode::Evolve {
-            dt_s: dt,
-            s_prev: &sp,
-            t_base_prev,
+            dt_s: dt_eff,
+            s_prev: &s_star,
+            t_base_prev: t_base_star,
             cv_mcore: run.cv_mcore,
             l_radio,
         },
@@ -1843,7 +1966,7 @@ fn attempt_step(
                 removed,
                 L_CHANGE_FLOOR_IRRADIATION * l_irr,
             );
-            Ok((trial, res.system, res.iterations, removed, ratio))
+            Ok((trial, res.system, res.iterations, removed, ratio, sp))
         }
         Err(NewtonFailure::Physics(e)) => Err(StepFailure::physics("physics", &e)),
         Err(NewtonFailure::Singular(k)) => Err(StepFailure::numerical(format!(

@@ -1,7 +1,7 @@
 //! kelvin-engine: the Henyey envelope solver, initial models and the evolution loop.
 //!
 //! The envelope of a planet (H/He over an inert core) is solved on a Lagrangian mass mesh
-//! with four unknowns per zone (ln r, L, ln P, ln T), backward-Euler in time, by Newton
+//! with four unknowns per zone (ln r, L, ln P, ln T), BDF2 in time, by Newton
 //! iteration with the analytic block-tridiagonal Jacobian (`ENGINE.md`; Kippenhahn, Weigert &
 //! Weiss 2012, ch. 12; Paxton et al. 2011 §6). Physics comes in through traits:
 //! [`kelvin_api::Eos`], [`kelvin_api::Opacity`] and the engine-side [`OuterBoundary`],
@@ -38,7 +38,7 @@ pub mod sweep;
 pub mod testing;
 
 pub use checkpoint::{Checkpoint, CHECKPOINT_FORMAT_VERSION};
-pub use controls::Controls;
+pub use controls::{Controls, TimeIntegrator};
 pub use error::{CheckpointError, EngineError, InputError, PhysicsError};
 pub use evolve::{
     evolve, evolve_with_checkpoints, resume, HistoryRecorder, HistoryRow, NoStartNumbers,

@@ -18,10 +18,15 @@ use crate::physics::Physics;
 use crate::solver;
 use kelvin_api::Composition;
 
-/// Removes `dm_remove` grams from the top of the model (and the matching s⁰ entries).
+/// Removes `dm_remove` grams from the top of the model (and the matching entries of the
+/// zone fields s⁰ and s⁰ − s⁻¹).
 /// Returns the mass actually removed (equal to `dm_remove` unless fewer than two zones would
 /// remain, in which case it stops there).
-pub fn remove_mass(model: &mut Model, s_prev: &mut Vec<f64>, dm_remove: f64) -> f64 {
+pub fn remove_mass(
+    model: &mut Model,
+    (s_prev, ds_prev): (&mut Vec<f64>, &mut Vec<f64>),
+    dm_remove: f64,
+) -> f64 {
     let mut rem = dm_remove;
     let mut removed = 0.0;
     while rem > 0.0 && model.n() > 2 {
@@ -38,6 +43,7 @@ pub fn remove_mass(model: &mut Model, s_prev: &mut Vec<f64>, dm_remove: f64) -> 
             model.ln_p.remove(0);
             model.ln_t.remove(0);
             s_prev.remove(0);
+            ds_prev.remove(0);
         }
     }
     removed
@@ -183,7 +189,7 @@ pub fn ideal_mesh(model: &Model, p_b: f64, controls: &Controls) -> MeshFunction 
 #[allow(clippy::too_many_arguments)]
 pub fn remesh(
     model: &mut Model,
-    s_prev: &mut Vec<f64>,
+    (s_prev, ds_prev): (&mut Vec<f64>, &mut Vec<f64>),
     phys: &Physics,
     comp: &Composition,
     ln_p_b: f64,
@@ -323,6 +329,9 @@ pub fn remesh(
                 model.ln_p.splice(k..=k, new_p);
                 model.ln_t.splice(k..=k, new_t);
                 s_prev.splice(k..=k, new_s);
+                // The children inherit their parent's entropy change of the last step.
+                let ds_parent = ds_prev[k];
+                ds_prev.splice(k..=k, std::iter::repeat_n(ds_parent, pieces));
                 changed += 1;
                 q_top = q_bot;
                 k += pieces;
@@ -349,12 +358,14 @@ pub fn remesh(
             model.ln_p[k] = w1 * model.ln_p[k] + w2 * model.ln_p[j];
             model.ln_t[k] = w1 * model.ln_t[k] + w2 * model.ln_t[j];
             s_prev[k] = w1 * s_prev[k] + w2 * s_prev[j];
+            ds_prev[k] = w1 * ds_prev[k] + w2 * ds_prev[j];
             model.dm.remove(j);
             model.ln_r.remove(j);
             model.l.remove(j);
             model.ln_p.remove(j);
             model.ln_t.remove(j);
             s_prev.remove(j);
+            ds_prev.remove(j);
             changed += 1;
             continue;
         }

@@ -4,8 +4,10 @@
 //! Equations per zone (rows of block k):
 //! 0. mass conservation of zone k: 4πρ_k (r_k³ − r_{k+1}³) / (3 dm_k) − 1 = 0
 //!    (Kippenhahn, Weigert & Weiss 2012, eq. 1.6 / 2.4 in mass form);
-//! 1. energy of zone k: [L_k − L_{k+1} + dm_k T_k (s_k − s_k⁰)/Δt] / L_s = 0, backward Euler of
-//!    ∂L/∂m = −T ∂s/∂t (KWW eq. 4.26 without nuclear terms);
+//! 1. energy of zone k: [L_k − L_{k+1} + dm_k T_k (s_k − s_k*)/Δt_eff] / L_s = 0, the time
+//!    discretisation of ∂L/∂m = −T ∂s/∂t (KWW eq. 4.26 without nuclear terms): backward
+//!    Euler (s* = s⁰, Δt_eff = Δt) or variable-step BDF2 (s*, Δt_eff from the last two
+//!    steps, see `evolve::attempt_step`);
 //! 2. hydrostatic equilibrium at face k ≥ 1: P_{k−1}/P_k − 1 + G m_k d̄m_k / (4π r_k⁴ P_k) = 0
 //!    (KWW eq. 2.17 differenced, d̄m_k = (dm_{k−1} + dm_k)/2);
 //!    at k = 0: ln P_0 = ln(P_b + G M dm_0 / (8π r_0⁴)) (the half zone below the boundary);
@@ -207,7 +209,7 @@ pub struct System {
     /// Round-off floor of each zone's energy residual (row 1), in the residual's units:
     /// [`ENERGY_FLOOR_ULPS`] · ε · (|L_k| + |L_{k+1}| + dm T (|s| + |∂s/∂ln T| |ln T| +
     /// |∂s/∂ln P| |ln P|)/Δt [+ c_v M_core T |ln T|/Δt at the base]) / L_s. At small Δt the
-    /// backward-Euler energy row is a small difference of terms ∝ 1/Δt, and no iterate can
+    /// energy row is a small difference of terms ∝ 1/Δt, and no iterate can
     /// bring it below this; Newton's convergence test discounts it (empty in static modes).
     #[serde(skip)]
     pub e_floor: Vec<f64>,

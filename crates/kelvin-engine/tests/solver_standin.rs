@@ -116,26 +116,50 @@ fn standin_spec(mass_loss: bool) -> PlanetSpec {
     }
 }
 
-#[test]
-fn energy_budget_without_mass_loss() {
-    // ∫(L_int − L_radio) dt equals the drop of E = Σ dm (u − Gm/r) + c_v M_c T_base.
+/// Relative error of the energy budget of one stand-in track: ∫(L_int − L_radio) dt (the
+/// trapezoid over the history) against the drop of E = Σ dm (u − Gm/r) + c_v M_c T_base,
+/// and the track's own `rel_e_err` at its end.
+fn energy_budget_error(c: &Controls) -> (f64, f64) {
     let phys = standin_physics();
     let mut rec = HistoryRecorder::default();
-    let s = evolve(&standin_spec(false), &phys, &Controls::default(), &mut rec).unwrap();
+    let s = evolve(&standin_spec(false), &phys, c, &mut rec).unwrap();
     assert_eq!(s.stop, StopReason::MaxAge);
     let first = &rec.rows[0];
     let last = rec.rows.last().unwrap();
-    let mut radiated = 0.0;
-    for r in &rec.rows[1..] {
-        radiated += (r.l_int_erg_s - r.l_radio_erg_s) * r.dt * YEAR_S;
-    }
+    let out = |r: &HistoryRow| r.l_int_erg_s - r.l_radio_erg_s;
+    let radiated: f64 = rec
+        .rows
+        .windows(2)
+        .map(|w| 0.5 * (out(&w[0]) + out(&w[1])) * w[1].dt * YEAR_S)
+        .sum();
     let de = last.e_total_erg - first.e_total_erg;
     let rel = (de + radiated) / radiated;
-    println!("energy: ΔE = {de:.6e}, ∫L dt = {radiated:.6e}, relative error {rel:.3e}");
-    // Backward Euler in T ds (first order in Δt) against the exact Δu + PΔv: 0.2 % of ∫L dt
-    // for the default time-step targets.
-    assert!(rel.abs() < 2e-3);
-    assert!((rel - last.rel_e_err).abs() < 1e-6);
+    println!(
+        "energy: {} steps, ΔE = {de:.6e}, ∫L dt = {radiated:.6e}, relative error {rel:.3e}",
+        s.steps
+    );
+    (rel, last.rel_e_err)
+}
+
+#[test]
+fn energy_budget_without_mass_loss_closes_at_second_order() {
+    // BDF2's T ds/dt is second order in Δt, so the budget's error (its truncation error
+    // against the exact Δu + PΔv) falls as Δt²: with every step target a quarter, Δt is
+    // about a quarter and the error about 1/16. Asserted: ≥ 8× smaller (order ≥ 1.5), and
+    // within 0.2 % of ∫L dt there (the bound first-order backward Euler met at the default).
+    let (rel, reported) = energy_budget_error(&Controls::default());
+    assert!((rel - reported).abs() < 1e-6);
+    let d = Controls::default();
+    let quarter = Controls {
+        dt_target_dln_t: d.dt_target_dln_t / 4.0,
+        dt_target_dln_r: d.dt_target_dln_r / 4.0,
+        dt_target_dl: d.dt_target_dl / 4.0,
+        dt_max_age_fraction: d.dt_max_age_fraction / 4.0,
+        ..d
+    };
+    let (rel_q, _) = energy_budget_error(&quarter);
+    assert!(rel_q.abs() < 2e-3);
+    assert!(rel_q.abs() * 8.0 < rel.abs(), "{rel_q:.3e} vs {rel:.3e}");
 }
 
 #[test]
@@ -228,7 +252,8 @@ fn mass_removal_start_satisfies_mass_conservation_and_converges_to_the_same_mode
     // 2 % of the envelope, as in a mass-loss step of the benchmark tracks.
     let mut own = old.clone();
     let mut s_prev: Vec<f64> = sm.system.zones.iter().map(|z| z.s).collect();
-    let removed = remesh::remove_mass(&mut own, &mut s_prev, 0.02 * old.m_env_g());
+    let mut ds_prev = vec![0.0; s_prev.len()];
+    let removed = remesh::remove_mass(&mut own, (&mut s_prev, &mut ds_prev), 0.02 * old.m_env_g());
     assert!(removed > 0.0);
     remesh::rebalance_pressure(&mut own, p_b);
     let mut remapped = own.clone();
