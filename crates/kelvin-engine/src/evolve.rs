@@ -1348,11 +1348,13 @@ fn evolve_from(
             // Stripping within this step?
             let m_p = model.m_total_g();
             let dm_needed = (m_env - c.strip_f_env * m_p) / (1.0 - c.strip_f_env);
-            // The last wisp: an envelope that Ṁ removes within STRIP_ENDGAME_AGE_FRACTION
-            // of the age is stripped at the age its mean rate gives, instead of in ever
-            // smaller steps of `dt_target_dm_env` of what is left.
+            // The last wisp: a thin envelope that Ṁ removes within
+            // STRIP_ENDGAME_AGE_FRACTION of the age is stripped at the age its mean rate
+            // gives, instead of in ever smaller steps of `dt_target_dm_env` of what is left.
             let t_left = dm_needed / rate.mdot_g_s;
-            if t_left < STRIP_ENDGAME_AGE_FRACTION * model.age_s {
+            if m_env < STRIP_ENDGAME_F_ENV_MAX * m_p
+                && t_left < STRIP_ENDGAME_AGE_FRACTION * model.age_s
+            {
                 let mdot_eff = mean_rate(t_left)?;
                 mass_lost += dm_needed;
                 break StopReason::EnvelopeStripped {
@@ -1630,6 +1632,13 @@ const STRIP_EXTRAPOLATION_AGE_FRACTION: f64 = 0.05;
 /// ~0.1 % of the age; the benchmark track (5 M⊕, 2 %, 0.1 AU) took 50 of its ~300 steps,
 /// at f_env < 1.4 × 10⁻⁵, for its last 3.5 Myr.
 const STRIP_ENDGAME_AGE_FRACTION: f64 = 0.01;
+
+/// The endgame of [`STRIP_ENDGAME_AGE_FRACTION`] applies only to envelopes thinner than this
+/// fraction of the planet's mass, where Ṁ is steady. At the onset of mass loss a puffy
+/// envelope's Ṁ falls by orders of magnitude as its radius contracts: without this bound 13
+/// population planets (4–6 M⊕, f_env 0.10–0.36 at 0.07 AU) were stripped at 10 Myr that
+/// the full evolution strips at 38–108 Myr, and 29 boil-off planets that come unbound.
+const STRIP_ENDGAME_F_ENV_MAX: f64 = 1e-3;
 
 /// Mean molecular weight of the H/He gas in the Bondi radius (molecular, solar-like).
 const BONDI_MU: f64 = 2.35;

@@ -67,3 +67,29 @@ fn mass_lost_equals_the_integral_of_the_mass_loss_rate() {
     assert!(b.rel_err_sum < 1e-10, "{b:?}");
     assert!(b.rel_err_trapezoid < 0.10, "{b:?}");
 }
+
+/// The last-wisp shortcut (a thin envelope that the current Ṁ removes within 1 % of the age is
+/// stripped at the age its rate gives) must not decide the fate of a thick envelope at the
+/// onset of mass loss, where Ṁ is set by a radius that contracts within the first kyr. This
+/// puffy planet (4.1 M⊕, f_env 11.7 %, 0.07 AU from the Sun; a population draw) has an onset
+/// Ṁ that would remove its envelope in < 1 % of 10 Myr; it was stripped at 10 Myr by the
+/// shortcut. The run must go on past the shortcut's window, 10 Myr × 1.01.
+#[test]
+fn a_thick_envelope_is_not_stripped_by_the_last_wisp_shortcut_at_onset() {
+    let mut cfg = Config::default();
+    cfg.planet.mass_mearth = Some(4.106);
+    cfg.planet.f_env = Some(0.1167);
+    cfg.planet.a_au = Some(0.07);
+    cfg.run.age_gyr = 0.02;
+    cfg.run.mass_loss = true;
+    let tables = SharedTables::load(&cfg).unwrap();
+    let t = run_track(&cfg, &tables, "onset", &[]);
+    let last = t.last().unwrap();
+    assert!(
+        last.age_yr > 1.01e7,
+        "{}: last model at {:.4e} yr, f_env {}",
+        t.stop_detail,
+        last.age_yr,
+        last.f_env
+    );
+}
