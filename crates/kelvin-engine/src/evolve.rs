@@ -1637,7 +1637,8 @@ const STRIP_ENDGAME_AGE_FRACTION: f64 = 0.01;
 /// fraction of the planet's mass, where Ṁ is steady. At the onset of mass loss a puffy
 /// envelope's Ṁ falls by orders of magnitude as its radius contracts: without this bound 13
 /// population planets (4–6 M⊕, f_env 0.10–0.36 at 0.07 AU) were stripped at 10 Myr that
-/// the full evolution strips at 38–108 Myr, and 29 boil-off planets that come unbound.
+/// the full evolution strips at 38–108 Myr, and so were 26 boil-off planets that it finds
+/// unbound.
 const STRIP_ENDGAME_F_ENV_MAX: f64 = 1e-3;
 
 /// Mean molecular weight of the H/He gas in the Bondi radius (molecular, solar-like).
