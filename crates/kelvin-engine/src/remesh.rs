@@ -151,6 +151,60 @@ pub fn remap_to_exterior_mass(model: &mut Model, old: &Model) {
     }
 }
 
+/// The second part of Newton's start after mass removal: the change of the structure over
+/// the last step at fixed exterior mass, extrapolated over this one by the factor `f`
+/// (Δt / Δt⁻¹, bounded by the caller). Under steady mass loss a layer's state at a given
+/// column above it changes smoothly from step to step, as a zone's own state does without
+/// mass loss (the predictor). `model` holds `old` remapped to its zones' exterior masses
+/// ([`remap_to_exterior_mass`]); its ln P and ln T move by `f` times their change from
+/// `before` to `old` at the same exterior masses of the zone centres. Each inner face's
+/// luminosity becomes `old`'s at that face's exterior mass plus `f` times its change since
+/// `before`, the change left out where it exceeds `max_dl_fraction` of |L| (L near zero, where
+/// Newton's corrections of L are near-null directions); the surface face keeps its own L.
+pub fn extrapolate_at_exterior_mass(
+    model: &mut Model,
+    old: &Model,
+    before: &Model,
+    f: f64,
+    max_dl_fraction: f64,
+) {
+    let n = model.n();
+    if n < 2 || old.n() < 2 || before.n() < 2 || !(f.is_finite() && f > 0.0) {
+        return;
+    }
+    let mut then = model.clone();
+    remap_to_exterior_mass(&mut then, before);
+    for k in 0..n {
+        model.ln_p[k] += f * (model.ln_p[k] - then.ln_p[k]);
+        model.ln_t[k] += f * (model.ln_t[k] - then.ln_t[k]);
+    }
+    let qn = exterior_mass_of_faces(model);
+    let qo = exterior_mass_of_faces(old);
+    let qb = exterior_mass_of_faces(before);
+    let (mut jo, mut jb) = (0usize, 0usize);
+    for k in 1..n {
+        let l_old = at(bracket(&qo, qn[k], &mut jo), &old.l);
+        let dl = f * (l_old - at(bracket(&qb, qn[k], &mut jb), &before.l));
+        model.l[k] = if dl.abs() < max_dl_fraction * l_old.abs() {
+            l_old + dl
+        } else {
+            l_old
+        };
+    }
+}
+
+/// Exterior mass of each zone's top face [g] (0 at the surface).
+fn exterior_mass_of_faces(m: &Model) -> Vec<f64> {
+    let mut acc = 0.0;
+    m.dm.iter()
+        .map(|&dm| {
+            let q = acc;
+            acc += dm;
+            q
+        })
+        .collect()
+}
+
 /// Radii from the discrete mass-conservation rows, integrated outward from the core with
 /// the EOS density at each zone's (P, T): r_k³ = r_{k+1}³ + 3 dm_k / (4π ρ_k) (ENGINE.md,
 /// the structure equations). After [`remap_to_exterior_mass`] the zones' volumes then match
@@ -373,4 +427,56 @@ pub fn remesh(
         k += 1;
     }
     changed
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    /// A model of `n` equal zones of 1 g whose ln P, ln T and L are linear in the exterior
+    /// mass q of centres and faces, plus `shift`.
+    fn linear_model(n: usize, shift: f64) -> Model {
+        let q_centre = |k: usize| (k as f64 + 0.5).ln();
+        Model {
+            m_core_g: 1.0,
+            r_core_cm: 1.0,
+            dm: vec![1.0; n],
+            ln_r: (0..n).map(|k| 10.0 - 0.01 * k as f64).collect(),
+            l: (0..n).map(|k| 100.0 + k as f64 + 10.0 * shift).collect(),
+            ln_p: (0..n).map(|k| 2.0 * q_centre(k) + shift).collect(),
+            ln_t: (0..n).map(|k| 0.5 * q_centre(k) - shift).collect(),
+            age_s: 0.0,
+        }
+    }
+
+    /// Two states that differ by a uniform shift at every exterior mass extrapolate to the
+    /// next shift: ln P, ln T and the inner faces' L move by f times the change, the surface
+    /// face keeps its L; a change of L beyond the allowed fraction is left out.
+    #[test]
+    fn extrapolation_at_exterior_mass_continues_a_uniform_change() {
+        let (before, old) = (linear_model(8, 0.0), linear_model(8, 0.1));
+        let mut m = old.clone();
+        m.l[0] = 7.0;
+        remap_to_exterior_mass(&mut m, &old);
+        extrapolate_at_exterior_mass(&mut m, &old, &before, 0.5, 0.3);
+        for k in 0..8 {
+            assert!(
+                (m.ln_p[k] - (old.ln_p[k] + 0.05)).abs() < 1e-12,
+                "ln P at {k}"
+            );
+            assert!(
+                (m.ln_t[k] - (old.ln_t[k] - 0.05)).abs() < 1e-12,
+                "ln T at {k}"
+            );
+        }
+        assert_eq!(m.l[0], 7.0);
+        for k in 1..8 {
+            assert!((m.l[k] - (old.l[k] + 0.5)).abs() < 1e-12, "L at {k}");
+        }
+        let mut tight = old.clone();
+        extrapolate_at_exterior_mass(&mut tight, &old, &before, 0.5, 1e-3);
+        for k in 1..8 {
+            assert!((tight.l[k] - old.l[k]).abs() < 1e-12, "L at {k} unchanged");
+        }
+    }
 }
