@@ -192,7 +192,7 @@ pub struct Bookkeeping {
     pub ledger_g: f64,
     /// |ledger − ΔM| / ΔM (should be round-off: the ledger is what was removed).
     pub rel_err_ledger: f64,
-    /// Σ Ṁ_k Δt_k over the history rows (the backward-Euler sum of the applied rates) [g].
+    /// Σ Ṁ_k Δt_k over the history rows (Ṁ_k: the mean rate applied over step k) [g].
     pub sum_mdot_dt_g: f64,
     /// |Σ Ṁ_k Δt_k − ΔM| / ΔM.
     pub rel_err_sum: f64,

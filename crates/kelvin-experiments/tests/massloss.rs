@@ -42,7 +42,7 @@ fn kepler36c_ends_near_cr16_radius_and_envelope_fraction() {
 
 /// Mass conservation of a mass-losing run (Owen & Wu 2013 Fig. 3 planet, 20 M⊕ with a 12 M⊕
 /// core at 0.1 AU, to 0.3 Gyr: most of its loss happens then). The engine's ledger ∫Ṁ dt must
-/// equal initial − final mass to round-off (1e-10 relative); the backward-Euler sum of the
+/// equal initial − final mass to round-off (1e-10 relative); the sum of the
 /// history's Ṁ column, Σ Ṁ_k Δt_k, likewise; the trapezoid of Ṁ over the history rows differs
 /// from it by O(Δt dṀ/dt) per step, and the onset of mass loss at 10 Myr (Ṁ jumps from 0, which the trapezoid halves over the
 /// first step) adds the largest part: 10 %.
