@@ -121,13 +121,14 @@ pub fn zone_state(
 /// What the energy row of the base zone and the time derivative mean.
 #[derive(Debug, Clone, Copy)]
 pub enum Mode<'a> {
-    /// Backward-Euler evolution step.
+    /// Evolution step with dy/dt ≈ (y − y*)/Δt_eff: backward Euler (y* = y⁰, Δt_eff = Δt), or
+    /// BDF2 through its effective start and step (`evolve::attempt_step`).
     Evolve {
-        /// Δt [s].
+        /// Δt_eff [s].
         dt_s: f64,
-        /// s⁰ of each zone at the start of the step.
+        /// The effective start s* of each zone (s⁰ for backward Euler).
         s_prev: &'a [f64],
-        /// T of the base zone at the start of the step [K].
+        /// The effective start T* of the base zone (its T⁰ for backward Euler) [K].
         t_base_prev: f64,
         /// c_v M_core [erg K⁻¹].
         cv_mcore: f64,
