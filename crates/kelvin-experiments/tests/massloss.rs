@@ -93,3 +93,39 @@ fn a_thick_envelope_is_not_stripped_by_the_last_wisp_shortcut_at_onset() {
         last.f_env
     );
 }
+
+/// A mass-losing track converges in Δt: the stripping age of a puffy planet (1.5 M⊕ with a 5 %
+/// envelope at 0.15 AU from the Sun, stripped at ~46–49 Myr) changes by less than 1 % when
+/// every step target is divided by 4. 1 % is what converging tracks show: the benchmark track
+/// (5 M⊕, 2 %, 0.1 AU) moves by 0.6 % there, its error at the defaults against targets /8.
+#[test]
+#[ignore = "not converged: 46.09 Myr at the defaults, 47.53 Myr with targets /4 (+3.1 %); each \
+            halving adds ~0.7 Myr. Mass removal is split from the implicit thermal step, which \
+            re-heats the exposed gas within the step (docs/validation.md, Speed: 'A finding, not \
+            fixed')"]
+fn a_puffy_planets_stripping_age_converges_in_the_time_step() {
+    let strip_age = |scale: f64| -> f64 {
+        let mut cfg = Config::default();
+        cfg.planet.mass_mearth = Some(1.5);
+        cfg.planet.f_env = Some(0.05);
+        cfg.planet.a_au = Some(0.15);
+        cfg.run.age_gyr = 0.1;
+        cfg.run.mass_loss = true;
+        let c = &mut cfg.controls;
+        c.dt_target_dln_t *= scale;
+        c.dt_target_dln_r *= scale;
+        c.dt_target_dl *= scale;
+        c.dt_target_dm_env *= scale;
+        let tables = SharedTables::load(&cfg).unwrap();
+        let t = run_track(&cfg, &tables, "puffy", &[]);
+        assert_eq!(t.stop, "envelope_stripped", "{}", t.stop_detail);
+        // "EnvelopeStripped { age_yr: … }"
+        let (_, tail) = t.stop_detail.split_once("age_yr: ").unwrap();
+        tail.trim_end_matches([' ', '}']).parse().unwrap()
+    };
+    let (coarse, fine) = (strip_age(1.0), strip_age(0.25));
+    assert!(
+        (coarse / fine - 1.0).abs() < 0.01,
+        "stripped at {coarse:.4e} yr (defaults) and {fine:.4e} yr (targets / 4)"
+    );
+}
