@@ -116,16 +116,6 @@ pub enum TimeIntegrator {
     BackwardEuler,
 }
 
-impl TimeIntegrator {
-    /// The config name (`"bdf2"`, `"backward_euler"`).
-    pub fn name(self) -> &'static str {
-        match self {
-            Self::Bdf2 => "bdf2",
-            Self::BackwardEuler => "backward_euler",
-        }
-    }
-}
-
 impl Default for Controls {
     fn default() -> Self {
         Self {

@@ -1396,11 +1396,6 @@ fn evolve_from(
                 mdot_g_s: mean_rate(dt)?,
                 ..rate_now
             };
-            let pred = if use_predictor {
-                previous.as_ref().map(|(m, d)| (m, *d))
-            } else {
-                None
-            };
             let res = attempt_step(
                 run,
                 &model,
@@ -1411,7 +1406,6 @@ fn evolve_from(
                 rate,
                 &comp,
                 &settings,
-                pred,
                 use_predictor,
             );
             match res {
@@ -1877,9 +1871,11 @@ fn attempt_step(
     rate: EscapeRate,
     comp: &kelvin_api::Composition,
     settings: &NewtonSettings,
-    predictor: Option<(&Model, f64)>,
-    remap: bool,
+    use_predictor: bool,
 ) -> Result<Attempt, StepFailure> {
+    // Newton starts from the extrapolated (or, after mass removal, the remapped) state
+    // unless an attempt from it failed.
+    let predictor = before.filter(|_| use_predictor);
     let c = run.controls;
     let phys = run.phys;
     let mut trial = model.clone();
@@ -1900,7 +1896,7 @@ fn attempt_step(
         c,
     );
 
-    if removed > 0.0 && remap {
+    if removed > 0.0 && use_predictor {
         // The layers under the removed gas decompress: start from the old structure at
         // the same exterior mass, with radii that match its densities (a failed attempt
         // is retried from the zones' own states, as one from the predictor is).
@@ -1912,13 +1908,13 @@ fn attempt_step(
                 &mut trial,
                 model,
                 before,
-                (dt / dt_before).min(PREDICTOR_MAX_DT_RATIO),
+                (dt / *dt_before).min(PREDICTOR_MAX_DT_RATIO),
                 PREDICTOR_MAX_DL_FRACTION,
             );
         }
         remesh::radii_from_densities(&mut trial, phys, comp);
     } else if let Some((before, dt_before)) = predictor {
-        predict(&mut trial, model, before, dt / dt_before);
+        predict(&mut trial, model, before, dt / *dt_before);
     }
     let n = trial.n();
     trial.age_s = model.age_s + dt;

@@ -85,13 +85,10 @@ pub fn rebalance_pressure(model: &mut Model, p_b: f64) {
 
 /// ln of each zone centre's exterior mass (the mass column above it) [g].
 fn ln_exterior_mass_of_centres(m: &Model) -> Vec<f64> {
-    let mut acc = 0.0;
-    m.dm.iter()
-        .map(|&dm| {
-            let q = (acc + 0.5 * dm).ln();
-            acc += dm;
-            q
-        })
+    exterior_mass_of_faces(m)
+        .iter()
+        .zip(&m.dm)
+        .map(|(q, dm)| (q + 0.5 * dm).ln())
         .collect()
 }
 

@@ -8,6 +8,18 @@ use kelvin_experiments::massloss::{
     benchmark_cases, bookkeeping, kepler36_config, run_track, K36C_A_AU,
 };
 
+/// The default configuration for a planet of `mass_mearth` with envelope fraction `f_env` at
+/// `a_au` from the Sun, evolved with mass loss to `age_gyr`.
+fn mass_losing(mass_mearth: f64, f_env: f64, a_au: f64, age_gyr: f64) -> Config {
+    let mut cfg = Config::default();
+    cfg.planet.mass_mearth = Some(mass_mearth);
+    cfg.planet.f_env = Some(f_env);
+    cfg.planet.a_au = Some(a_au);
+    cfg.run.age_gyr = age_gyr;
+    cfg.run.mass_loss = true;
+    cfg
+}
+
 /// CR16 §3.2 / §4.4: Kepler-36c, started at 9.41 M⊕ with a 22 % envelope, ends at 10 Gyr with
 /// R = 3.75 R⊕ and f_env = 8.2 %. Tolerances: 5 % in radius (CR16 quote their MESA radius
 /// 2 % above the measured 3.679 R⊕; kelvin's microphysics differs from MESA r7623's in the
@@ -52,12 +64,12 @@ fn mass_lost_equals_the_integral_of_the_mass_loss_rate() {
         .into_iter()
         .find(|c| c.name == "ow13_fig3_0.1au")
         .unwrap();
-    let mut cfg = Config::default();
-    cfg.planet.mass_mearth = Some(case.mass_mearth);
-    cfg.planet.f_env = Some(1.0 - case.core_mearth / case.mass_mearth);
-    cfg.planet.a_au = Some(case.a_au);
-    cfg.run.age_gyr = 0.3;
-    cfg.run.mass_loss = true;
+    let cfg = mass_losing(
+        case.mass_mearth,
+        1.0 - case.core_mearth / case.mass_mearth,
+        case.a_au,
+        0.3,
+    );
     let tables = SharedTables::load(&cfg).unwrap();
     let t = run_track(&cfg, &tables, "ow13", &[]);
     assert_eq!(t.stop, "max_age", "{}", t.stop_detail);
@@ -76,12 +88,7 @@ fn mass_lost_equals_the_integral_of_the_mass_loss_rate() {
 /// shortcut. The run must go on past the shortcut's window, 10 Myr × 1.01.
 #[test]
 fn a_thick_envelope_is_not_stripped_by_the_last_wisp_shortcut_at_onset() {
-    let mut cfg = Config::default();
-    cfg.planet.mass_mearth = Some(4.106);
-    cfg.planet.f_env = Some(0.1167);
-    cfg.planet.a_au = Some(0.07);
-    cfg.run.age_gyr = 0.02;
-    cfg.run.mass_loss = true;
+    let cfg = mass_losing(4.106, 0.1167, 0.07, 0.02);
     let tables = SharedTables::load(&cfg).unwrap();
     let t = run_track(&cfg, &tables, "onset", &[]);
     let last = t.last().unwrap();
@@ -105,12 +112,7 @@ fn a_thick_envelope_is_not_stripped_by_the_last_wisp_shortcut_at_onset() {
             fixed')"]
 fn a_puffy_planets_stripping_age_converges_in_the_time_step() {
     let strip_age = |scale: f64| -> f64 {
-        let mut cfg = Config::default();
-        cfg.planet.mass_mearth = Some(1.5);
-        cfg.planet.f_env = Some(0.05);
-        cfg.planet.a_au = Some(0.15);
-        cfg.run.age_gyr = 0.1;
-        cfg.run.mass_loss = true;
+        let mut cfg = mass_losing(1.5, 0.05, 0.15, 0.1);
         let c = &mut cfg.controls;
         c.dt_target_dln_t *= scale;
         c.dt_target_dln_r *= scale;
