@@ -1244,6 +1244,8 @@ fn evolve_from(
         max_dln: c.newton_max_dln,
     };
     let mass_loss_on = run.spec.mass_loss && phys.escape.is_some();
+    // The system of the step before, whose vectors the next step's first assembly refills.
+    let mut spare_sys: Option<System> = None;
     // The loop state as it stands (cloned: only when a checkpoint is taken).
     macro_rules! snapshot {
         () => {
@@ -1407,6 +1409,7 @@ fn evolve_from(
                 &comp,
                 &settings,
                 use_predictor,
+                spare_sys.take(),
             );
             match res {
                 Ok((trial, trial_sys, it, dm_removed, ratio, s_before)) => {
@@ -1427,6 +1430,7 @@ fn evolve_from(
                         {
                             break Err(format!("redo budget exhausted (change ratio {ratio:.3})"));
                         }
+                        spare_sys = Some(trial_sys);
                         continue;
                     }
                     break Ok((trial, trial_sys, dm_removed, ratio, s_before));
@@ -1502,7 +1506,7 @@ fn evolve_from(
         let out_before = model.l[0] - stats_l_radio(run, &model)?;
         let l_before = model.l[0];
         previous = Some((std::mem::replace(&mut model, trial), dt));
-        sys = trial_sys;
+        spare_sys = Some(std::mem::replace(&mut sys, trial_sys));
         s_prev = sys.zones.iter().map(|z| z.s).collect();
         ds_prev = s_prev.iter().zip(&s_before).map(|(s, s0)| s - s0).collect();
         mass_lost += dm_removed;
@@ -1872,6 +1876,7 @@ fn attempt_step(
     comp: &kelvin_api::Composition,
     settings: &NewtonSettings,
     use_predictor: bool,
+    spare: Option<System>,
 ) -> Result<Attempt, StepFailure> {
     // Newton starts from the extrapolated (or, after mass removal, the remapped) state
     // unless an attempt from it failed.
@@ -1964,11 +1969,12 @@ fn attempt_step(
         boundary_guess: Some((sys.boundary.ln_p, sys.boundary.ln_t)),
     };
     debug_assert_eq!(sp.len(), n);
-    match solver::newton_with(
+    match solver::newton_reusing(
         &ctx,
         &crate::mlt::Transport::from_controls(c),
         &mut trial,
         settings,
+        spare,
     ) {
         Ok(mut res) => {
             solver::fill_photospheres(&ctx, &trial, &mut res.system)

@@ -902,6 +902,18 @@ pub fn newton_with(
     model: &mut Model,
     set: &NewtonSettings,
 ) -> Result<NewtonResult, NewtonFailure> {
+    newton_reusing(ctx, transport, model, set, None)
+}
+
+/// [`newton_with`], assembling its first iterate into the vectors of `spare` (e.g. the
+/// system of the step before) instead of allocating them: the same numbers.
+pub fn newton_reusing(
+    ctx: &Context<'_>,
+    transport: &Transport,
+    model: &mut Model,
+    set: &NewtonSettings,
+    mut spare: Option<System>,
+) -> Result<NewtonResult, NewtonFailure> {
     let n = model.n();
     let ls = ctx.l_scale;
     let mut last_corr = f64::INFINITY;
@@ -910,7 +922,6 @@ pub fn newton_with(
     let mut trust: f64 = 1.0;
     // Buffers kept across iterations: the last iterate's system (refilled by the next
     // assembly), the correction and the elimination's G blocks.
-    let mut spare: Option<System> = None;
     let mut d: Vec<[f64; 4]> = Vec::with_capacity(n);
     let mut g_work: Vec<Block> = Vec::with_capacity(n);
     for iter in 0..=set.max_iterations {

@@ -31,13 +31,21 @@ pub enum InterpError {
     },
 }
 
-/// A strictly increasing grid axis with O(1) lookup when uniform.
+/// A strictly increasing grid axis with O(1) lookup: direct when uniform, through a table of
+/// starting cells otherwise.
 #[derive(Debug, Clone, PartialEq)]
 pub struct Axis {
     pts: Vec<f64>,
     /// (first point, 1/spacing) when the spacing is uniform to 1e-9 relative.
     uniform: Option<(f64, f64)>,
+    /// A non-uniform axis: 1/width of [`HINT_BINS_PER_CELL`]·(n − 1) equal bins over the
+    /// axis, and per bin a cell at or below the one holding the bin's points, from which
+    /// [`Axis::locate`] walks up (usually no step, at most a few).
+    hint: Option<(f64, Vec<u32>)>,
 }
+
+/// Bins per cell of the starting-cell table of a non-uniform [`Axis`].
+const HINT_BINS_PER_CELL: usize = 4;
 
 impl Axis {
     /// Builds an axis from strictly increasing finite points.
@@ -55,7 +63,25 @@ impl Axis {
             .windows(2)
             .all(|w| ((w[1] - w[0]) - h).abs() <= 1e-9 * h.abs().max(1.0))
             .then(|| (pts[0], 1.0 / h));
-        Ok(Self { pts, uniform })
+        let hint = uniform.is_none().then(|| {
+            let n = pts.len();
+            let bins = HINT_BINS_PER_CELL * (n - 1);
+            let inv_w = bins as f64 / (pts[n - 1] - pts[0]);
+            // Bin b holds x with ⌊(x − x₀)·inv_w⌋ = b, i.e. x ≥ x₀ + b/inv_w up to rounding:
+            // its entry is the cell of the bin's lower edge, one lower for the rounding.
+            let mut cell = 0usize;
+            let table = (0..=bins)
+                .map(|b| {
+                    let lo = pts[0] + b as f64 / inv_w;
+                    while cell + 2 < n && pts[cell + 1] <= lo {
+                        cell += 1;
+                    }
+                    u32::try_from(cell.saturating_sub(1)).unwrap_or(u32::MAX)
+                })
+                .collect();
+            (inv_w, table)
+        });
+        Ok(Self { pts, uniform, hint })
     }
 
     /// The points.
@@ -91,9 +117,21 @@ impl Axis {
         if !(x >= self.pts[0] && x <= self.pts[n - 1]) {
             return None;
         }
-        let i = match self.uniform {
-            Some((x0, inv_h)) => (((x - x0) * inv_h) as usize).min(n - 2),
-            None => self.pts.partition_point(|&p| p <= x).clamp(1, n - 1) - 1,
+        let i = match (&self.uniform, &self.hint) {
+            (Some((x0, inv_h)), _) => (((x - x0) * inv_h) as usize).min(n - 2),
+            (None, Some((inv_w, table))) => {
+                // The last i ≤ n − 2 with pts[i] ≤ x (as a binary search finds it).
+                let b = ((x - self.pts[0]) * inv_w) as usize;
+                let mut i = table.get(b).map_or(0, |&c| c as usize);
+                while i > 0 && self.pts[i] > x {
+                    i -= 1;
+                }
+                while i + 2 < n && self.pts[i + 1] <= x {
+                    i += 1;
+                }
+                i
+            }
+            (None, None) => self.pts.partition_point(|&p| p <= x).clamp(1, n - 1) - 1,
         };
         let h = self.pts[i + 1] - self.pts[i];
         Some((i, (x - self.pts[i]) / h))
@@ -151,6 +189,60 @@ fn hermite(t: f64, h: f64, f0: f64, m0: f64, f1: f64, m1: f64) -> (f64, f64) {
     (v, d)
 }
 
+/// Power-form coefficients `[c0, c1, c2, c3]` in t ∈ [0, 1] of the cubic Hermite
+/// interpolant with end values `f0`, `f1` and end slopes (per unit t) `p0`, `p1`:
+/// c = [f0, p0, 3Δ − 2p0 − p1, −2Δ + p0 + p1] with Δ = f1 − f0 (formed first, so nearby end
+/// values lose nothing to cancellation).
+#[inline]
+fn hermite_power(f0: f64, f1: f64, p0: f64, p1: f64) -> [f64; 4] {
+    let d = f1 - f0;
+    [f0, p0, 3.0 * d - 2.0 * p0 - p1, -2.0 * d + p0 + p1]
+}
+
+/// Power-form coefficients `a[m·4 + n]` of the bicubic Hermite interpolant on the unit cell,
+/// f(t_x, t_y) = Σ a_mn t_x^m t_y^n, from the node data `[f, ∂f/∂x, ∂f/∂y, ∂²f/∂x∂y]` at the
+/// corners (0,0), (0,1), (1,0), (1,1) of a cell of widths `hx`, `hy` (tensor product of the
+/// cubic Hermite form: first along y for f and ∂f/∂x at each x-end, then along x for each
+/// power of t_y). A non-finite corner datum makes coefficients non-finite.
+pub fn bicubic_power_coefficients(corner: &[[f64; 4]; 4], hx: f64, hy: f64) -> [f64; 16] {
+    // Along y at x-end a: coefficients of f and of ∂f/∂x (the latter scaled by hx).
+    let along_y = |a: usize| {
+        let (lo, hi) = (&corner[2 * a], &corner[2 * a + 1]);
+        let f = hermite_power(lo[0], hi[0], hy * lo[2], hy * hi[2]);
+        let fx = hermite_power(hx * lo[1], hx * hi[1], hx * hy * lo[3], hx * hy * hi[3]);
+        (f, fx)
+    };
+    let (f0, fx0) = along_y(0);
+    let (f1, fx1) = along_y(1);
+    let mut a = [0.0; 16];
+    for n in 0..4 {
+        let c = hermite_power(f0[n], f1[n], fx0[n], fx1[n]);
+        for m in 0..4 {
+            a[m * 4 + n] = c[m];
+        }
+    }
+    a
+}
+
+/// Weights of the 16 power-form coefficients `a_mn` (index m·4 + n) for the value, ∂/∂x and
+/// ∂/∂y: t_x^m t_y^n, m t_x^{m−1} t_y^n / h_x and n t_x^m t_y^{n−1} / h_y.
+#[inline(always)]
+pub fn bicubic_weights(tx: f64, inv_hx: f64, ty: f64, inv_hy: f64) -> [[f64; 16]; 3] {
+    let px = [1.0, tx, tx * tx, tx * tx * tx];
+    let py = [1.0, ty, ty * ty, ty * ty * ty];
+    let dx = [0.0, inv_hx, 2.0 * tx * inv_hx, 3.0 * tx * tx * inv_hx];
+    let dy = [0.0, inv_hy, 2.0 * ty * inv_hy, 3.0 * ty * ty * inv_hy];
+    let mut w = [[0.0; 16]; 3];
+    for m in 0..4 {
+        for n in 0..4 {
+            w[0][m * 4 + n] = px[m] * py[n];
+            w[1][m * 4 + n] = dx[m] * py[n];
+            w[2][m * 4 + n] = px[m] * dy[n];
+        }
+    }
+    w
+}
+
 /// A 1-D C¹ piecewise-cubic Hermite interpolant.
 #[derive(Debug, Clone, PartialEq)]
 pub struct Hermite1 {
@@ -201,6 +293,10 @@ pub struct Grid2 {
     ay: Axis,
     /// Per node: [f, ∂f/∂x, ∂f/∂y, ∂²f/∂x∂y], row-major with index i·ny + j.
     node: Vec<[f64; 4]>,
+    /// Per cell (i·(ny−1) + j): the bicubic in power form on the unit cell
+    /// ([`bicubic_power_coefficients`] of its corners), formed once here so that an
+    /// evaluation is 16 + 2 × 12 multiply-adds; non-finite where a corner is missing.
+    coef: Vec<[f64; 16]>,
 }
 
 impl Grid2 {
@@ -246,8 +342,25 @@ impl Grid2 {
                 };
                 [v, fx[k], fy[k], c]
             })
-            .collect();
-        Ok(Self { ax, ay, node })
+            .collect::<Vec<[f64; 4]>>();
+        let (xs, ys) = (ax.points(), ay.points());
+        let mut coef = Vec::with_capacity((nx - 1) * (ny - 1));
+        for i in 0..nx - 1 {
+            for j in 0..ny - 1 {
+                let corner = [
+                    node[i * ny + j],
+                    node[i * ny + j + 1],
+                    node[(i + 1) * ny + j],
+                    node[(i + 1) * ny + j + 1],
+                ];
+                coef.push(bicubic_power_coefficients(
+                    &corner,
+                    xs[i + 1] - xs[i],
+                    ys[j + 1] - ys[j],
+                ));
+            }
+        }
+        Ok(Self { ax, ay, node, coef })
     }
 
     /// The x axis.
@@ -269,6 +382,27 @@ impl Grid2 {
     /// missing corner.
     #[inline]
     pub fn eval(&self, x: f64, y: f64) -> Option<(f64, f64, f64)> {
+        let (i, tx) = self.ax.locate(x)?;
+        let (j, ty) = self.ay.locate(y)?;
+        let a = self.coef.get(i * (self.ay.len() - 1) + j)?;
+        // Nested: g_m = Σ_n a_mn t_y^n and h_m = ∂g_m/∂t_y by Horner's rule, then the same in
+        // t_x (one field: cheaper than forming the weights of `bicubic_weights`).
+        let mut g = [0.0; 4];
+        let mut h = [0.0; 4];
+        for (m, c) in a.chunks_exact(4).enumerate() {
+            g[m] = ((c[3] * ty + c[2]) * ty + c[1]) * ty + c[0];
+            h[m] = (3.0 * c[3] * ty + 2.0 * c[2]) * ty + c[1];
+        }
+        let f = ((g[3] * tx + g[2]) * tx + g[1]) * tx + g[0];
+        let dfdx = ((3.0 * g[3] * tx + 2.0 * g[2]) * tx + g[1]) / self.ax.width(i);
+        let dfdy = (((h[3] * tx + h[2]) * tx + h[1]) * tx + h[0]) / self.ay.width(j);
+        (f.is_finite() && dfdx.is_finite() && dfdy.is_finite()).then_some((f, dfdx, dfdy))
+    }
+
+    /// [`Grid2::eval`] from the Hermite node data directly (the reference the power form is
+    /// tested against).
+    #[cfg(test)]
+    fn eval_hermite(&self, x: f64, y: f64) -> Option<(f64, f64, f64)> {
         let (i, tx) = self.ax.locate(x)?;
         let (j, ty) = self.ay.locate(y)?;
         let ny = self.ay.len();
@@ -314,6 +448,57 @@ mod tests {
         assert_relative_eq!(d, 2.0 - 1.35, epsilon = 1e-12);
         assert!(h.eval(-0.1).is_none());
         assert!(h.eval(f64::NAN).is_none());
+    }
+
+    #[test]
+    fn power_form_agrees_with_the_hermite_form_and_its_holes() {
+        // Non-uniform axes (the starting-cell table) and a missing node.
+        let x: Vec<f64> = vec![1.0, 1.3, 1.45, 2.0, 2.05, 2.6, 3.4];
+        let y: Vec<f64> = vec![-2.0, -1.0, -0.7, 0.0, 0.9, 1.0, 2.5];
+        let mut vals: Vec<f64> = x
+            .iter()
+            .flat_map(|a| {
+                y.iter()
+                    .map(move |b| (1.3 * a).sin() * (0.7 * b).cos() + a * b)
+            })
+            .collect();
+        vals[3 * y.len() + 4] = f64::NAN;
+        let g = Grid2::new(x, y, vals).unwrap();
+        let (mut inside, mut holes) = (0, 0);
+        for ia in 0..=60 {
+            for ib in 0..=60 {
+                let (a, b) = (1.0 + 2.4 * ia as f64 / 60.0, -2.0 + 4.5 * ib as f64 / 60.0);
+                match (g.eval(a, b), g.eval_hermite(a, b)) {
+                    (Some(p), Some(h)) => {
+                        inside += 1;
+                        assert_relative_eq!(p.0, h.0, epsilon = 1e-13, max_relative = 1e-13);
+                        assert_relative_eq!(p.1, h.1, epsilon = 1e-11, max_relative = 1e-12);
+                        assert_relative_eq!(p.2, h.2, epsilon = 1e-11, max_relative = 1e-12);
+                    }
+                    (None, None) => holes += 1,
+                    (p, h) => panic!("coverage differs at ({a}, {b}): {p:?} vs {h:?}"),
+                }
+            }
+        }
+        assert!(inside > 3000 && holes > 50, "{inside} {holes}");
+    }
+
+    #[test]
+    fn non_uniform_locate_finds_the_cell_a_binary_search_finds() {
+        let pts: Vec<f64> = vec![0.0, 0.001, 0.5, 0.51, 0.52, 2.0, 7.0, 7.0001, 9.0];
+        let axis = Axis::new(pts.clone()).unwrap();
+        let n = pts.len();
+        let mut probes: Vec<f64> = (0..=9000).map(|k| k as f64 * 1e-3).collect();
+        probes.extend(pts.iter().copied());
+        probes.extend(pts.iter().map(|p| p - 1e-15));
+        probes.extend(pts.iter().map(|p| p + 1e-15));
+        for x in probes {
+            let want = (0.0..=9.0)
+                .contains(&x)
+                .then(|| pts.partition_point(|&p| p <= x).clamp(1, n - 1) - 1);
+            assert_eq!(axis.locate(x).map(|(i, _)| i), want, "at {x}");
+        }
+        assert!(axis.locate(9.0 + 1e-9).is_none() && axis.locate(f64::NAN).is_none());
     }
 
     #[test]

@@ -13,7 +13,9 @@
 //! `Grid2` (and the exact reproduction of Hermite data) is checked in unit tests below.
 //! Node slopes come from [`kelvin_api::math::node_slopes`].
 
-use kelvin_api::math::{node_slopes, Axis, InterpError};
+use kelvin_api::math::{
+    bicubic_power_coefficients, bicubic_weights, node_slopes, Axis, InterpError,
+};
 
 /// Node slopes of every field along x (`dir = 0`) or y (`dir = 1`); `vals[i * ny + j]`.
 pub(crate) fn slopes_2d(x: &[f64], y: &[f64], vals: &[f64], dir: usize) -> Vec<f64> {
@@ -227,7 +229,7 @@ impl<const NCH: usize, const NCHD: usize> MultiGrid<NCH, NCHD> {
                 coef.resize(base + NCH, [[0.0; LANES]; 16]);
                 let block = &mut coef[base..];
                 for (fi, nd) in nodes.iter().enumerate() {
-                    let a = power_coefficients(&corners.map(|n| nd[n]), hx, hy);
+                    let a = bicubic_power_coefficients(&corners.map(|n| nd[n]), hx, hy);
                     for (k, &v) in a.iter().enumerate() {
                         block[fi / LANES][k][fi % LANES] = v;
                     }
@@ -280,63 +282,10 @@ impl<const NCH: usize, const NCHD: usize> MultiGrid<NCH, NCHD> {
         let ys = self.ay.points();
         let hx = xs[i + 1] - xs[i];
         let hy = ys[j + 1] - ys[j];
-        let w = weights(tx, 1.0 / hx, ty, 1.0 / hy);
+        let w = bicubic_weights(tx, 1.0 / hx, ty, 1.0 / hy);
         accumulate(&w, chunks, out);
         Some(ok)
     }
-}
-
-/// Power-form coefficients `[c0, c1, c2, c3]` in t ∈ [0, 1] of the cubic Hermite
-/// interpolant with end values `f0`, `f1` and end slopes (per unit t) `p0`, `p1`:
-/// c = [f0, p0, 3Δ − 2p0 − p1, −2Δ + p0 + p1] with Δ = f1 − f0 (formed first, so nearby end
-/// values lose nothing to cancellation).
-#[inline]
-fn hermite_power(f0: f64, f1: f64, p0: f64, p1: f64) -> [f64; 4] {
-    let d = f1 - f0;
-    [f0, p0, 3.0 * d - 2.0 * p0 - p1, -2.0 * d + p0 + p1]
-}
-
-/// Power-form coefficients `a[m·4 + n]` of the bicubic Hermite interpolant on the unit cell
-/// from the node data `[f, ∂f/∂x, ∂f/∂y, ∂²f/∂x∂y]` at the corners (0,0), (0,1), (1,0), (1,1)
-/// of a cell of widths `hx`, `hy` (tensor product of [`hermite_power`]: first along y for
-/// f and ∂f/∂x at each x-end, then along x for each power of t_y).
-fn power_coefficients(corner: &[[f64; 4]; 4], hx: f64, hy: f64) -> [f64; 16] {
-    // Along y at x-end a: coefficients of f and of ∂f/∂x (the latter scaled by hx).
-    let along_y = |a: usize| {
-        let (lo, hi) = (&corner[2 * a], &corner[2 * a + 1]);
-        let f = hermite_power(lo[0], hi[0], hy * lo[2], hy * hi[2]);
-        let fx = hermite_power(hx * lo[1], hx * hi[1], hx * hy * lo[3], hx * hy * hi[3]);
-        (f, fx)
-    };
-    let (f0, fx0) = along_y(0);
-    let (f1, fx1) = along_y(1);
-    let mut a = [0.0; 16];
-    for n in 0..4 {
-        let c = hermite_power(f0[n], f1[n], fx0[n], fx1[n]);
-        for m in 0..4 {
-            a[m * 4 + n] = c[m];
-        }
-    }
-    a
-}
-
-/// Weights of the 16 coefficients `a_mn` (index m·4 + n) for the value, ∂/∂x and ∂/∂y:
-/// t_x^m t_y^n, m t_x^{m−1} t_y^n / h_x and n t_x^m t_y^{n−1} / h_y.
-#[inline(always)]
-fn weights(tx: f64, inv_hx: f64, ty: f64, inv_hy: f64) -> [[f64; 16]; 3] {
-    let px = [1.0, tx, tx * tx, tx * tx * tx];
-    let py = [1.0, ty, ty * ty, ty * ty * ty];
-    let dx = [0.0, inv_hx, 2.0 * tx * inv_hx, 3.0 * tx * tx * inv_hx];
-    let dy = [0.0, inv_hy, 2.0 * ty * inv_hy, 3.0 * ty * ty * inv_hy];
-    let mut w = [[0.0; 16]; 3];
-    for m in 0..4 {
-        for n in 0..4 {
-            w[0][m * 4 + n] = px[m] * py[n];
-            w[1][m * 4 + n] = dx[m] * py[n];
-            w[2][m * 4 + n] = px[m] * dy[n];
-        }
-    }
-    w
 }
 
 /// The weighted coefficient sums of one cell, with the fastest kernel the CPU offers.
