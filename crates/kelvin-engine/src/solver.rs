@@ -499,6 +499,8 @@ pub fn assemble_reusing(
     let mut l_core = 0.0;
     let mut e_floor = refill(spare.as_mut().map(|sp| &mut sp.e_floor), 0, 0.0);
 
+    // r of face k, carried from the zone above (the bottom face of zone k is the top of k+1).
+    let mut rk = model.ln_r[0].exp();
     for k in 0..n {
         let z = &zones[k];
         let rho = z.ln_rho.exp();
@@ -507,8 +509,9 @@ pub fn assemble_reusing(
 
         // 0. Mass conservation.
         let ln_rb = if k + 1 < n { model.ln_r[k + 1] } else { ln_rc };
-        let rb3 = (3.0 * ln_rb).exp();
-        let rk3 = (3.0 * model.ln_r[k]).exp();
+        let rb = ln_rb.exp();
+        let rb3 = rb * rb * rb;
+        let rk3 = rk * rk * rk;
         let vol = rb3 * (3.0 * (model.ln_r[k] - ln_rb)).exp_m1();
         let x = 4.0 * PI * rho / (3.0 * dm);
         let f0 = x * vol - 1.0;
@@ -592,7 +595,6 @@ pub fn assemble_reusing(
             }
         }
 
-        let rk = model.ln_r[k].exp();
         if k == 0 {
             // 2. Outer boundary, pressure.
             let p_b = bnd.ln_p.exp();
@@ -738,6 +740,7 @@ pub fn assemble_reusing(
                 u_mlt,
             };
         }
+        rk = rb;
     }
     Ok(System {
         f,
