@@ -271,6 +271,25 @@ pub struct Cr16Tables {
     /// The EOS pre-mixed per envelope composition, built on first use and shared by every
     /// planet of that composition (`kelvin_eos::Premixed`).
     premixed: Arc<Mutex<Vec<Arc<kelvin_eos::Premixed>>>>,
+    /// The opacity re-tabulated per envelope composition (`kelvin_kap::Tabulated`), likewise.
+    tabulated: Arc<Mutex<Vec<Arc<kelvin_kap::Tabulated>>>>,
+}
+
+/// The entry of `list` for `comp`, created by `make` on the first request for it.
+fn per_composition<T>(
+    list: &Mutex<Vec<Arc<T>>>,
+    comp: Composition,
+    comp_of: impl Fn(&T) -> Composition,
+    make: impl FnOnce() -> T,
+) -> Arc<T> {
+    // A poisoned lock only means another thread panicked while pushing: the list is intact.
+    let mut list = list.lock().unwrap_or_else(|p| p.into_inner());
+    if let Some(t) = list.iter().find(|t| comp_of(t) == comp) {
+        return t.clone();
+    }
+    let t = Arc::new(make());
+    list.push(t.clone());
+    t
 }
 
 impl Cr16Tables {
@@ -284,18 +303,30 @@ impl Cr16Tables {
             eos: Arc::new(eos),
             opacity: Arc::new(kap),
             premixed: Arc::new(Mutex::new(Vec::new())),
+            tabulated: Arc::new(Mutex::new(Vec::new())),
         })
     }
 
     /// The EOS pre-mixed for `comp` (created on the first request for that composition).
     pub fn premixed_eos(&self, comp: Composition) -> Arc<dyn Eos> {
-        // A poisoned lock only means another thread panicked while pushing: the list is intact.
-        let mut list = self.premixed.lock().unwrap_or_else(|p| p.into_inner());
-        if let Some(t) = list.iter().find(|t| t.composition() == comp) {
-            return t.clone();
-        }
-        let t = Arc::new(kelvin_eos::Premixed::new(self.eos.clone(), comp));
-        list.push(t.clone());
+        let t: Arc<kelvin_eos::Premixed> = per_composition(
+            &self.premixed,
+            comp,
+            kelvin_eos::Premixed::composition,
+            || kelvin_eos::Premixed::new(self.eos.clone(), comp),
+        );
+        t
+    }
+
+    /// The opacity re-tabulated for `comp` (created on the first request for that
+    /// composition).
+    pub fn tabulated_opacity(&self, comp: Composition) -> Arc<dyn Opacity> {
+        let t: Arc<kelvin_kap::Tabulated> = per_composition(
+            &self.tabulated,
+            comp,
+            kelvin_kap::Tabulated::composition,
+            || kelvin_kap::Tabulated::new(self.opacity.clone(), comp),
+        );
         t
     }
 
@@ -346,7 +377,7 @@ impl Cr16Tables {
         })?;
         Ok(Physics {
             eos: self.premixed_eos(spec.composition),
-            opacity: self.opacity.clone(),
+            opacity: self.tabulated_opacity(spec.composition),
             boundary: Arc::new(Guillot10Boundary(atm)),
             core: Arc::new(HeavyCoreModel {
                 core,

@@ -25,12 +25,14 @@ pub mod freedman08;
 pub mod freedman14;
 pub mod opal_gs98;
 pub mod table;
+pub mod tabulated;
 
 pub use cr16::{BlendShape, Cr16Opacity, Cr16Options};
 pub use freedman08::{Freedman08, FreedmanZScaling};
 pub use freedman14::{Freedman14, Freedman14Domain, Freedman14Value};
 pub use opal_gs98::OpalGs98;
 pub use table::{parse_freedman08_raw, parse_mesa_kap, parse_opal_txt, Freedman08Point, KapTable};
+pub use tabulated::Tabulated;
 
 use kelvin_api::{Composition, KapError, KapState};
 use std::f64::consts::LN_10;

@@ -954,6 +954,8 @@ fn opacity_eval(
             let mut cfg = Config::default();
             cfg.eos.y = y;
             cfg.eos.z = z;
+            // Point values: the combination itself, not the grid re-tabulated from it.
+            cfg.kap.tabulated = false;
             let comp = kelvin::physics::composition(&cfg.eos)
                 .map_err(|e| Failure::Config(e.to_string()))?;
             let tables = SharedTables::load(&cfg).map_err(|e| Failure::Physics(e.to_string()))?;

@@ -521,6 +521,9 @@ pub struct KapConfig {
     pub blend_log10_t_upper: f64,
     /// How the [M/H] = 0 Freedman table is scaled to the envelope Z.
     pub z_scaling: kelvin_kap::FreedmanZScaling,
+    /// Evaluate the opacity from a grid re-tabulated for the envelope composition
+    /// (`kelvin_kap::Tabulated`; speed), or evaluate the composite at every call (false).
+    pub tabulated: bool,
 }
 
 impl Default for KapConfig {
@@ -530,6 +533,7 @@ impl Default for KapConfig {
             blend_log10_t_lower: o.blend_log10_t_lower,
             blend_log10_t_upper: o.blend_log10_t_upper,
             z_scaling: o.z_scaling,
+            tabulated: true,
         }
     }
 }
@@ -551,6 +555,11 @@ impl Documented for KapConfig {
             key: "z_scaling",
             unit: "-",
             doc: "Freedman table at Z != 0.02: freedman14_mesa_labels (Freedman 2014 metallicity term, [M/H] = log10(Z/0.02)), freedman14_lodders03, unscaled",
+        },
+        FieldDoc {
+            key: "tabulated",
+            unit: "bool",
+            doc: "true: evaluate the opacity from a grid re-tabulated for this composition (0.01 dex in T, 0.1 dex in R, built as a track reaches it); false: evaluate the Freedman/OPAL combination at every call",
         },
     ];
 }

@@ -102,9 +102,13 @@ impl SharedTables {
             z_scaling: kap_cfg.z_scaling,
             ..kelvin_kap::Cr16Options::default()
         })?;
+        let mut opacity: Arc<dyn kelvin_api::Opacity> = Arc::new(kap);
+        if kap_cfg.tabulated {
+            opacity = Arc::new(kelvin_kap::Tabulated::new(opacity, comp));
+        }
         Ok(Self {
             eos,
-            opacity: Arc::new(kap),
+            opacity,
             composition: comp,
         })
     }

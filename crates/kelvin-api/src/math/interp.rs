@@ -299,6 +299,26 @@ pub struct Grid2 {
     coef: Vec<[f64; 16]>,
 }
 
+/// Node slopes along x of `vals[i * ny + j]` (each column j by [`node_slopes`]).
+fn slopes_along_x(x: &[f64], ny: usize, vals: &[f64]) -> Vec<f64> {
+    let nx = x.len();
+    let mut out = vec![f64::NAN; nx * ny];
+    for j in 0..ny {
+        let col: Vec<f64> = (0..nx).map(|i| vals[i * ny + j]).collect();
+        for (i, s) in node_slopes(x, &col).into_iter().enumerate() {
+            out[i * ny + j] = s;
+        }
+    }
+    out
+}
+
+/// Node slopes along y of `vals[i * ny + j]` (each row i by [`node_slopes`]).
+fn slopes_along_y(y: &[f64], vals: &[f64]) -> Vec<f64> {
+    vals.chunks_exact(y.len())
+        .flat_map(|row| node_slopes(y, row))
+        .collect()
+}
+
 impl Grid2 {
     /// Builds the interpolant of `values[i * ny + j] = f(x[i], y[j])`.
     pub fn new(x: Vec<f64>, y: Vec<f64>, values: Vec<f64>) -> Result<Self, InterpError> {
@@ -311,25 +331,60 @@ impl Grid2 {
         }
         let ax = Axis::new(x)?;
         let ay = Axis::new(y)?;
-        let mut fx = vec![f64::NAN; nx * ny];
-        let mut fy = vec![f64::NAN; nx * ny];
-        let mut fxy = vec![f64::NAN; nx * ny];
-        for j in 0..ny {
-            let col: Vec<f64> = (0..nx).map(|i| values[i * ny + j]).collect();
-            for (i, s) in node_slopes(ax.points(), &col).into_iter().enumerate() {
-                fx[i * ny + j] = s;
-            }
+        let fx = slopes_along_x(ax.points(), ny, &values);
+        let fy = slopes_along_y(ay.points(), &values);
+        let fxy = slopes_along_y(ay.points(), &fx);
+        Ok(Self::from_node_data(ax, ay, &values, &fx, &fy, &fxy))
+    }
+
+    /// Builds the interpolant of `values` with the given node slopes `fx` = ∂f/∂x and
+    /// `fy` = ∂f/∂y (same layout), e.g. a function's own partials; the cross-derivative is
+    /// the mean of ∂(fx)/∂y and ∂(fy)/∂x by the three-point formula (either one where the
+    /// other cannot be formed).
+    pub fn with_slopes(
+        x: Vec<f64>,
+        y: Vec<f64>,
+        values: Vec<f64>,
+        fx: Vec<f64>,
+        fy: Vec<f64>,
+    ) -> Result<Self, InterpError> {
+        let (nx, ny) = (x.len(), y.len());
+        if let Some(got) = [values.len(), fx.len(), fy.len()]
+            .into_iter()
+            .find(|&l| l != nx * ny)
+        {
+            return Err(InterpError::Shape {
+                expected: nx * ny,
+                got,
+            });
         }
-        for i in 0..nx {
-            let row = &values[i * ny..(i + 1) * ny];
-            for (j, s) in node_slopes(ay.points(), row).into_iter().enumerate() {
-                fy[i * ny + j] = s;
-            }
-            let rowx = &fx[i * ny..(i + 1) * ny];
-            for (j, s) in node_slopes(ay.points(), rowx).into_iter().enumerate() {
-                fxy[i * ny + j] = s;
-            }
-        }
+        let ax = Axis::new(x)?;
+        let ay = Axis::new(y)?;
+        let a = slopes_along_y(ay.points(), &fx);
+        let b = slopes_along_x(ax.points(), ny, &fy);
+        let fxy: Vec<f64> = a
+            .iter()
+            .zip(&b)
+            .map(|(p, q)| match (p.is_nan(), q.is_nan()) {
+                (false, false) => 0.5 * (p + q),
+                (false, true) => *p,
+                (true, false) => *q,
+                (true, true) => f64::NAN,
+            })
+            .collect();
+        Ok(Self::from_node_data(ax, ay, &values, &fx, &fy, &fxy))
+    }
+
+    /// The node data and the per-cell power form from values, slopes and cross-derivatives.
+    fn from_node_data(
+        ax: Axis,
+        ay: Axis,
+        values: &[f64],
+        fx: &[f64],
+        fy: &[f64],
+        fxy: &[f64],
+    ) -> Self {
+        let (nx, ny) = (ax.len(), ay.len());
         // A node whose value exists but whose cross-derivative could not be formed (an
         // isolated column) gets a zero cross-derivative rather than a hole.
         let node = (0..nx * ny)
@@ -360,7 +415,7 @@ impl Grid2 {
                 ));
             }
         }
-        Ok(Self { ax, ay, node, coef })
+        Self { ax, ay, node, coef }
     }
 
     /// The x axis.
@@ -384,19 +439,41 @@ impl Grid2 {
     pub fn eval(&self, x: f64, y: f64) -> Option<(f64, f64, f64)> {
         let (i, tx) = self.ax.locate(x)?;
         let (j, ty) = self.ay.locate(y)?;
-        let a = self.coef.get(i * (self.ay.len() - 1) + j)?;
+        self.eval_cell(i, j, tx, ty)
+    }
+
+    /// As [`Grid2::eval`] in cell (`i`, `j`) at the cell coordinates `tx`, `ty` ∈ [0, 1], for
+    /// callers that locate the cell themselves (a uniform grid); `None` for a cell index
+    /// outside the grid or a cell with a missing corner.
+    #[inline]
+    pub fn eval_cell(&self, i: usize, j: usize, tx: f64, ty: f64) -> Option<(f64, f64, f64)> {
+        let (nx, ny) = (self.ax.len(), self.ay.len());
+        if i + 1 >= nx || j + 1 >= ny {
+            return None;
+        }
+        let a = self.coef.get(i * (ny - 1) + j)?;
         // Nested: g_m = Σ_n a_mn t_y^n and h_m = ∂g_m/∂t_y by Horner's rule, then the same in
         // t_x (one field: cheaper than forming the weights of `bicubic_weights`).
-        let mut g = [0.0; 4];
-        let mut h = [0.0; 4];
-        for (m, c) in a.chunks_exact(4).enumerate() {
-            g[m] = ((c[3] * ty + c[2]) * ty + c[1]) * ty + c[0];
-            h[m] = (3.0 * c[3] * ty + 2.0 * c[2]) * ty + c[1];
-        }
-        let f = ((g[3] * tx + g[2]) * tx + g[1]) * tx + g[0];
-        let dfdx = ((3.0 * g[3] * tx + 2.0 * g[2]) * tx + g[1]) / self.ax.width(i);
-        let dfdy = (((h[3] * tx + h[2]) * tx + h[1]) * tx + h[0]) / self.ay.width(j);
+        let g = |m: usize| ((a[4 * m + 3] * ty + a[4 * m + 2]) * ty + a[4 * m + 1]) * ty + a[4 * m];
+        let h = |m: usize| (3.0 * a[4 * m + 3] * ty + 2.0 * a[4 * m + 2]) * ty + a[4 * m + 1];
+        let (g0, g1, g2, g3) = (g(0), g(1), g(2), g(3));
+        let f = ((g3 * tx + g2) * tx + g1) * tx + g0;
+        let dfdx = ((3.0 * g3 * tx + 2.0 * g2) * tx + g1) / self.ax.width(i);
+        let dfdy = (((h(3) * tx + h(2)) * tx + h(1)) * tx + h(0)) / self.ay.width(j);
         (f.is_finite() && dfdx.is_finite() && dfdy.is_finite()).then_some((f, dfdx, dfdy))
+    }
+
+    /// The value alone of [`Grid2::eval_cell`].
+    #[inline]
+    pub fn value_in_cell(&self, i: usize, j: usize, tx: f64, ty: f64) -> Option<f64> {
+        let ny = self.ay.len();
+        if i + 1 >= self.ax.len() || j + 1 >= ny {
+            return None;
+        }
+        let a = self.coef.get(i * (ny - 1) + j)?;
+        let g = |m: usize| ((a[4 * m + 3] * ty + a[4 * m + 2]) * ty + a[4 * m + 1]) * ty + a[4 * m];
+        let f = ((g(3) * tx + g(2)) * tx + g(1)) * tx + g(0);
+        f.is_finite().then_some(f)
     }
 
     /// [`Grid2::eval`] from the Hermite node data directly (the reference the power form is
