@@ -287,6 +287,23 @@ impl Premixed {
         let chi_t = -ln_rho.d_ln_t * chi_rho;
         let p_over_rho_t = (ln_p - ln_rho.val - ln_t).exp();
         let cv = cp - p_over_rho_t * chi_t * chi_t * ln_rho.d_ln_p;
+        let gamma1 = chi_rho / (1.0 - chi_t * grad_ad.val);
+        // The physical checks of `scvh95::validate`. The interpolated fields are finite by
+        // construction (a covered cell has finite node data, hence finite power-form
+        // coefficients, evaluated at t ∈ [0, 1)); only the quantities formed from them by
+        // division or exp need the finiteness test.
+        let physical = chi_rho.is_finite()
+            && chi_t.is_finite()
+            && cv.is_finite()
+            && gamma1.is_finite()
+            && cp > cv
+            && cv > 0.0
+            && grad_ad.val > 0.0
+            && grad_ad.val < 1.0
+            && chi_rho > 0.0;
+        if !physical {
+            return None;
+        }
         let st = EosState {
             ln_p,
             ln_t,
@@ -298,12 +315,12 @@ impl Premixed {
             chi_t,
             cp,
             cv,
-            gamma1: chi_rho / (1.0 - chi_t * grad_ad.val),
+            gamma1,
             mu: q.f[1][1],
             // The cubic may overshoot the [0, 1] of its nodes by a little between them.
             frac_table: q.f[1][2].clamp(0.0, 1.0),
         };
-        crate::scvh95::validate(&st).ok()?;
+        debug_assert!(crate::scvh95::validate(&st).is_ok());
         Some(st)
     }
 }
