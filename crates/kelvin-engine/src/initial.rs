@@ -433,11 +433,29 @@ fn find_radius(
     s_c: f64,
     r_max: f64,
     start: Start,
-) -> Result<Option<f64>, PhysicsError> {
+) -> Result<Option<(f64, Shot)>, PhysicsError> {
+    // The last shot that reached the core, with its ln R: every search below ends at one
+    // (the upper end of its bracket moves only to a radius that reaches the core), so the
+    // caller gets the root's profile without shooting it again.
+    let last_reaching: std::cell::RefCell<Option<(f64, Shot)>> = std::cell::RefCell::new(None);
+    let root = |ln_r: Option<f64>| -> Result<Option<(f64, Shot)>, PhysicsError> {
+        let Some(ln_r) = ln_r else { return Ok(None) };
+        let r = ln_r.exp();
+        match last_reaching.borrow_mut().take() {
+            Some((x, shot)) if x == ln_r => Ok(Some((r, shot))),
+            _ => Ok(Some((r, shoot(set, r, l, s_c, true)?))),
+        }
+    };
     // Whether a shot from ln R reaches the core, and its miss measure.
     let probe = |ln_r: f64| -> (bool, f64) {
-        match shoot(set, ln_r.exp(), l, s_c, false) {
-            Ok(s) => (s.reached_core, s.miss),
+        match shoot(set, ln_r.exp(), l, s_c, true) {
+            Ok(s) => {
+                let out = (s.reached_core, s.miss);
+                if s.reached_core {
+                    *last_reaching.borrow_mut() = Some((ln_r, s));
+                }
+                out
+            }
             Err(e) => {
                 // A physics failure at a trial radius (e.g. out of the tables) counts as
                 // "no".
@@ -517,7 +535,7 @@ fn find_radius(
             let x_next = (x + step).min(ln_max);
             if x > ln_core && x_next > x && !reaches(x) {
                 // Continue the scan of [`Start::Core`] from the next grid point.
-                return Ok(scan(&reaches, &bisect, x, x_next, ln_max, step).map(f64::exp));
+                return root(scan(&reaches, &bisect, x, x_next, ln_max, step));
             }
             (ln_core, None)
         }
@@ -533,7 +551,7 @@ fn find_radius(
                     break;
                 }
                 if reaches(b) {
-                    return Ok(Some(bisect(a, b).exp()));
+                    return root(Some(bisect(a, b)));
                 }
             }
             ((r * 0.9).max(set.r_core_cm * 1.0005).ln(), Some(r))
@@ -546,7 +564,7 @@ fn find_radius(
         // The start was already above the root: search again from the core.
         return find_radius(set, l, s_c, r_max, Start::Core);
     }
-    Ok(Some(ln_hi.exp()))
+    root(Some(ln_hi))
 }
 
 /// The scan of [`find_radius`]: from `x0` outwards in steps of `step` in ln R (the last
@@ -718,15 +736,14 @@ fn static_model_inner(
             (0, Some(h)) => Start::CoreAbove(h),
             _ => Start::Near(r),
         };
-        let rr = find_radius(set, l, s_c, r_max, start).map_err(StaticFailure::Physics)?;
-        let Some(rr) = rr else {
+        let found = find_radius(set, l, s_c, r_max, start).map_err(StaticFailure::Physics)?;
+        let Some((rr, s)) = found else {
             return Err(StaticFailure::Unbound { s_kb });
         };
         if it == 0 {
             *r0 = Some(rr);
         }
         r = rr;
-        let s = shoot(set, r, l, s_c, true).map_err(StaticFailure::Physics)?;
         let l_new = if s.l_rcb.is_finite() && s.l_rcb > 0.0 {
             s.l_rcb
         } else {
