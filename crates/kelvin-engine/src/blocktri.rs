@@ -69,16 +69,35 @@ impl Lu4 {
         y
     }
 
+    /// LU⁻¹ m, all four columns at once: the substitutions of [`Lu4::solve`] row by row, each
+    /// row a 4-vector over the columns (the same operations per element, in the same order).
     fn solve_mat(&self, m: &Block) -> Block {
-        let mut out = ZERO;
-        for col in 0..4 {
-            let b = [m[0][col], m[1][col], m[2][col], m[3][col]];
-            let x = self.solve(&b);
-            for row in 0..4 {
-                out[row][col] = x[row];
+        let mut y = ZERO;
+        for i in 0..4 {
+            let mut s = m[self.perm[i]];
+            for j in 0..i {
+                let f = self.lu[i][j];
+                for c in 0..4 {
+                    s[c] -= f * y[j][c];
+                }
             }
+            y[i] = s;
         }
-        out
+        for i in (0..4).rev() {
+            let mut s = y[i];
+            for j in (i + 1)..4 {
+                let f = self.lu[i][j];
+                for c in 0..4 {
+                    s[c] -= f * y[j][c];
+                }
+            }
+            let d = self.lu[i][i];
+            for v in &mut s {
+                *v /= d;
+            }
+            y[i] = s;
+        }
+        y
     }
 }
 
