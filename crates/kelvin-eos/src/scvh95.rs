@@ -1073,8 +1073,10 @@ fn table_weight(log_p: f64, log_t: f64) -> D2 {
 struct Tables {
     /// `H_TAB_I` and `HE_TAB_I`.
     h_he: JointTable,
-    h_p1: SpeciesTable,
-    h_p2: SpeciesTable,
+    /// The two PPT phase tables, parsed on first use: only [`PptTreatment::PhaseTables`]
+    /// reads them (15 % of the tables' load time otherwise spent at every start).
+    h_p1: std::sync::OnceLock<Result<SpeciesTable, EosError>>,
+    h_p2: std::sync::OnceLock<Result<SpeciesTable, EosError>>,
     coexistence: Vec<CoexistencePoint>,
     s_offset_h: f64,
     s_offset_he: f64,
@@ -1137,21 +1139,29 @@ impl Tables {
             &parse_table(H_I_NAME, FILES[0].1)?,
             &parse_table(HE_NAME, FILES[1].1)?,
         )?;
-        let h_p1 =
-            SpeciesTable::build("H_TAB_P1.A", &parse_table("H_TAB_P1.A", FILES[2].1)?, true)?;
-        let h_p2 =
-            SpeciesTable::build("H_TAB_P2.A", &parse_table("H_TAB_P2.A", FILES[3].1)?, true)?;
         let coexistence = parse_rho_crit("RHO_CRIT", FILES[4].1)?;
         let s_offset_h = s_offset(&h_he, 0, ideal::hydrogen)?;
         let s_offset_he = s_offset(&h_he, 1, ideal::helium)?;
         Ok(Self {
             h_he,
-            h_p1,
-            h_p2,
+            h_p1: std::sync::OnceLock::new(),
+            h_p2: std::sync::OnceLock::new(),
             coexistence,
             s_offset_h,
             s_offset_he,
         })
+    }
+
+    /// Phase table `H_TAB_P1.A` (`phase` 1) or `H_TAB_P2.A` (2), parsed on first use.
+    fn phase_table(&self, phase: usize) -> Result<&SpeciesTable, EosError> {
+        let (cell, name, file) = if phase == 1 {
+            (&self.h_p1, "H_TAB_P1.A", FILES[2].1)
+        } else {
+            (&self.h_p2, "H_TAB_P2.A", FILES[3].1)
+        };
+        cell.get_or_init(|| SpeciesTable::build(name, &parse_table(name, file)?, true))
+            .as_ref()
+            .map_err(Clone::clone)
     }
 }
 
@@ -1366,8 +1376,8 @@ impl Scvh95 {
             if need_h {
                 let single = match h_table {
                     HydrogenTable::Interpolated => None,
-                    HydrogenTable::Phase1 => Some(&self.tables.h_p1),
-                    HydrogenTable::Phase2 => Some(&self.tables.h_p2),
+                    HydrogenTable::Phase1 => Some(self.tables.phase_table(1)?),
+                    HydrogenTable::Phase2 => Some(self.tables.phase_table(2)?),
                 };
                 h = match single {
                     None if mask & 1 != 0 => {
