@@ -224,25 +224,6 @@ pub fn bicubic_power_coefficients(corner: &[[f64; 4]; 4], hx: f64, hy: f64) -> [
     a
 }
 
-/// Weights of the 16 power-form coefficients `a_mn` (index m·4 + n) for the value, ∂/∂x and
-/// ∂/∂y: t_x^m t_y^n, m t_x^{m−1} t_y^n / h_x and n t_x^m t_y^{n−1} / h_y.
-#[inline(always)]
-pub fn bicubic_weights(tx: f64, inv_hx: f64, ty: f64, inv_hy: f64) -> [[f64; 16]; 3] {
-    let px = [1.0, tx, tx * tx, tx * tx * tx];
-    let py = [1.0, ty, ty * ty, ty * ty * ty];
-    let dx = [0.0, inv_hx, 2.0 * tx * inv_hx, 3.0 * tx * tx * inv_hx];
-    let dy = [0.0, inv_hy, 2.0 * ty * inv_hy, 3.0 * ty * ty * inv_hy];
-    let mut w = [[0.0; 16]; 3];
-    for m in 0..4 {
-        for n in 0..4 {
-            w[0][m * 4 + n] = px[m] * py[n];
-            w[1][m * 4 + n] = dx[m] * py[n];
-            w[2][m * 4 + n] = px[m] * dy[n];
-        }
-    }
-    w
-}
-
 /// A 1-D C¹ piecewise-cubic Hermite interpolant.
 #[derive(Debug, Clone, PartialEq)]
 pub struct Hermite1 {
@@ -453,7 +434,7 @@ impl Grid2 {
         }
         let a = self.coef.get(i * (ny - 1) + j)?;
         // Nested: g_m = Σ_n a_mn t_y^n and h_m = ∂g_m/∂t_y by Horner's rule, then the same in
-        // t_x (one field: cheaper than forming the weights of `bicubic_weights`).
+        // t_x.
         let g = |m: usize| ((a[4 * m + 3] * ty + a[4 * m + 2]) * ty + a[4 * m + 1]) * ty + a[4 * m];
         let h = |m: usize| (3.0 * a[4 * m + 3] * ty + 2.0 * a[4 * m + 2]) * ty + a[4 * m + 1];
         let (g0, g1, g2, g3) = (g(0), g(1), g(2), g(3));

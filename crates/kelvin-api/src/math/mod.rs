@@ -2,6 +2,4 @@
 
 pub mod interp;
 
-pub use interp::{
-    bicubic_power_coefficients, bicubic_weights, node_slopes, Axis, Grid2, Hermite1, InterpError,
-};
+pub use interp::{bicubic_power_coefficients, node_slopes, Axis, Grid2, Hermite1, InterpError};

@@ -13,9 +13,7 @@
 //! `Grid2` (and the exact reproduction of Hermite data) is checked in unit tests below.
 //! Node slopes come from [`kelvin_api::math::node_slopes`].
 
-use kelvin_api::math::{
-    bicubic_power_coefficients, bicubic_weights, node_slopes, Axis, InterpError,
-};
+use kelvin_api::math::{bicubic_power_coefficients, node_slopes, Axis, InterpError};
 
 /// Node slopes of every field along x (`dir = 0`) or y (`dir = 1`); `vals[i * ny + j]`.
 pub(crate) fn slopes_2d(x: &[f64], y: &[f64], vals: &[f64], dir: usize) -> Vec<f64> {
@@ -282,16 +280,16 @@ impl<const NCH: usize, const NCHD: usize> MultiGrid<NCH, NCHD> {
         let ys = self.ay.points();
         let hx = xs[i + 1] - xs[i];
         let hy = ys[j + 1] - ys[j];
-        let w = bicubic_weights(tx, 1.0 / hx, ty, 1.0 / hy);
-        accumulate(&w, chunks, out);
+        accumulate([tx, 1.0 / hx, ty, 1.0 / hy], chunks, out);
         Some(ok)
     }
 }
 
-/// The weighted coefficient sums of one cell, with the fastest kernel the CPU offers.
+/// The bicubic of one cell at (`tx`, `ty`) for every field, with the fastest kernel the CPU
+/// offers (see [`accumulate_portable`]).
 #[inline]
 fn accumulate<const NCH: usize, const NCHD: usize>(
-    w: &[[f64; 16]; 3],
+    at: [f64; 4],
     chunks: &[Chunk; NCH],
     out: &mut Sample<NCH, NCHD>,
 ) {
@@ -304,63 +302,68 @@ fn accumulate<const NCH: usize, const NCHD: usize>(
             // is the same safe Rust code as the portable one: `mul_add` is an exactly
             // rounded fused multiply-add on every path, so the results are bit-for-bit
             // those of the portable kernel.
-            unsafe { accumulate_avx2_fma(w, chunks, out) };
+            unsafe { accumulate_avx2_fma(at, chunks, out) };
             return;
         }
     }
-    accumulate_portable(w, chunks, out);
+    accumulate_portable(at, chunks, out);
 }
 
 /// [`accumulate_portable`] compiled for AVX2 + FMA.
 #[cfg(target_arch = "x86_64")]
 #[target_feature(enable = "avx2,fma")]
 fn accumulate_avx2_fma<const NCH: usize, const NCHD: usize>(
-    w: &[[f64; 16]; 3],
+    at: [f64; 4],
     chunks: &[Chunk; NCH],
     out: &mut Sample<NCH, NCHD>,
 ) {
-    accumulate_portable(w, chunks, out);
+    accumulate_portable(at, chunks, out);
 }
 
-/// Σ_k w_k a_k per field: the value for every chunk, the gradient for the first `NCHD`.
-/// Each of the three sums sweeps the coefficients once with one accumulator (a register) per
-/// chunk; terms with a zero weight (m = 0 for ∂/∂x, n = 0 for ∂/∂y) are skipped.
+/// Σ_mn a_mn t_x^m t_y^n per field at `at` = [t_x, 1/h_x, t_y, 1/h_y] by Horner's rule, nested:
+/// g_m = Σ_n a_mn t_y^n (and h_m = ∂g_m/∂t_y for the gradient chunks), then the same in t_x:
+/// the value for every chunk, the gradient for the first `NCHD` (15 fused multiply-adds per
+/// value and 33 per value with gradient, each over a chunk's four fields side by side).
 #[inline(always)]
 fn accumulate_portable<const NCH: usize, const NCHD: usize>(
-    w: &[[f64; 16]; 3],
+    at: [f64; 4],
     chunks: &[Chunk; NCH],
     out: &mut Sample<NCH, NCHD>,
 ) {
-    let [wv, wx, wy] = w;
-    let mut f = [[0.0; LANES]; NCH];
-    for (fc, ch) in f.iter_mut().zip(chunks) {
-        *fc = ch[0];
-    }
-    for (k, &wk) in wv.iter().enumerate().skip(1) {
-        sweep(wk, chunks, k, &mut f);
-    }
-    out.f = f;
-    let mut fx = [[0.0; LANES]; NCHD];
-    for (k, &wk) in wx.iter().enumerate().skip(4) {
-        sweep(wk, chunks, k, &mut fx);
-    }
-    out.fx = fx;
-    let mut fy = [[0.0; LANES]; NCHD];
-    for m in 0..4 {
-        for n in 1..4 {
-            sweep(wy[m * 4 + n], chunks, m * 4 + n, &mut fy);
+    let [tx, inv_hx, ty, inv_hy] = at;
+    for (c, ch) in chunks.iter().enumerate() {
+        let mut g = [[0.0; LANES]; 4];
+        for (m, gm) in g.iter_mut().enumerate() {
+            for l in 0..LANES {
+                let acc = ch[4 * m + 3][l].mul_add(ty, ch[4 * m + 2][l]);
+                gm[l] = acc.mul_add(ty, ch[4 * m + 1][l]).mul_add(ty, ch[4 * m][l]);
+            }
         }
-    }
-    out.fy = fy;
-}
-
-/// acc\[c\] += w · a_k of chunk c, for the first `N` chunks.
-#[inline(always)]
-fn sweep<const N: usize>(w: f64, chunks: &[Chunk], k: usize, acc: &mut [[f64; LANES]; N]) {
-    for (a, ch) in acc.iter_mut().zip(chunks) {
-        let v = &ch[k];
         for l in 0..LANES {
-            a[l] = w.mul_add(v[l], a[l]);
+            out.f[c][l] = g[3][l]
+                .mul_add(tx, g[2][l])
+                .mul_add(tx, g[1][l])
+                .mul_add(tx, g[0][l]);
+        }
+        if c < NCHD {
+            let mut h = [[0.0; LANES]; 4];
+            for (m, hm) in h.iter_mut().enumerate() {
+                for l in 0..LANES {
+                    let acc = (3.0 * ch[4 * m + 3][l]).mul_add(ty, 2.0 * ch[4 * m + 2][l]);
+                    hm[l] = acc.mul_add(ty, ch[4 * m + 1][l]);
+                }
+            }
+            for l in 0..LANES {
+                let dx = (3.0 * g[3][l])
+                    .mul_add(tx, 2.0 * g[2][l])
+                    .mul_add(tx, g[1][l]);
+                out.fx[c][l] = dx * inv_hx;
+                let dy = h[3][l]
+                    .mul_add(tx, h[2][l])
+                    .mul_add(tx, h[1][l])
+                    .mul_add(tx, h[0][l]);
+                out.fy[c][l] = dy * inv_hy;
+            }
         }
     }
 }
