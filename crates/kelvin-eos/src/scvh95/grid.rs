@@ -325,6 +325,7 @@ fn accumulate_avx2_fma<const NCH: usize, const NCHD: usize>(
 /// the value for every chunk, the gradient for the first `NCHD` (15 fused multiply-adds per
 /// value and 33 per value with gradient, each over a chunk's four fields side by side).
 #[inline(always)]
+#[allow(clippy::needless_range_loop)] // the lane index runs over several arrays in lockstep
 fn accumulate_portable<const NCH: usize, const NCHD: usize>(
     at: [f64; 4],
     chunks: &[Chunk; NCH],
