@@ -300,6 +300,23 @@ fn slopes_along_y(y: &[f64], vals: &[f64]) -> Vec<f64> {
         .collect()
 }
 
+/// The cross-derivative ∂²f/∂x∂y at the nodes from node slopes `fx` = ∂f/∂x and `fy` = ∂f/∂y
+/// (layout `[i * ny + j]`): the mean of ∂(fx)/∂y and ∂(fy)/∂x by the three-point formula,
+/// either one where the other cannot be formed, NaN where neither can.
+pub fn cross_derivative_from_slopes(x: &[f64], y: &[f64], fx: &[f64], fy: &[f64]) -> Vec<f64> {
+    let a = slopes_along_y(y, fx);
+    let b = slopes_along_x(x, y.len(), fy);
+    a.iter()
+        .zip(&b)
+        .map(|(p, q)| match (p.is_nan(), q.is_nan()) {
+            (false, false) => 0.5 * (p + q),
+            (false, true) => *p,
+            (true, false) => *q,
+            (true, true) => f64::NAN,
+        })
+        .collect()
+}
+
 impl Grid2 {
     /// Builds the interpolant of `values[i * ny + j] = f(x[i], y[j])`.
     pub fn new(x: Vec<f64>, y: Vec<f64>, values: Vec<f64>) -> Result<Self, InterpError> {
@@ -341,18 +358,7 @@ impl Grid2 {
         }
         let ax = Axis::new(x)?;
         let ay = Axis::new(y)?;
-        let a = slopes_along_y(ay.points(), &fx);
-        let b = slopes_along_x(ax.points(), ny, &fy);
-        let fxy: Vec<f64> = a
-            .iter()
-            .zip(&b)
-            .map(|(p, q)| match (p.is_nan(), q.is_nan()) {
-                (false, false) => 0.5 * (p + q),
-                (false, true) => *p,
-                (true, false) => *q,
-                (true, true) => f64::NAN,
-            })
-            .collect();
+        let fxy = cross_derivative_from_slopes(ax.points(), ay.points(), &fx, &fy);
         Ok(Self::from_node_data(ax, ay, &values, &fx, &fy, &fxy))
     }
 

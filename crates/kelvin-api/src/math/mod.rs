@@ -2,4 +2,7 @@
 
 pub mod interp;
 
-pub use interp::{bicubic_power_coefficients, node_slopes, Axis, Grid2, Hermite1, InterpError};
+pub use interp::{
+    bicubic_power_coefficients, cross_derivative_from_slopes, node_slopes, Axis, Grid2, Hermite1,
+    InterpError,
+};

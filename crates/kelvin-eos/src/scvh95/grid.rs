@@ -13,7 +13,9 @@
 //! `Grid2` (and the exact reproduction of Hermite data) is checked in unit tests below.
 //! Node slopes come from [`kelvin_api::math::node_slopes`].
 
-use kelvin_api::math::{bicubic_power_coefficients, node_slopes, Axis, InterpError};
+use kelvin_api::math::{
+    bicubic_power_coefficients, cross_derivative_from_slopes, node_slopes, Axis, InterpError,
+};
 
 /// Node slopes of every field along x (`dir = 0`) or y (`dir = 1`); `vals[i * ny + j]`.
 pub(crate) fn slopes_2d(x: &[f64], y: &[f64], vals: &[f64], dir: usize) -> Vec<f64> {
@@ -162,18 +164,7 @@ impl<const NCH: usize, const NCHD: usize> MultiGrid<NCH, NCHD> {
                     (fx, fy, fxy)
                 }
                 Some((gx, gy)) => {
-                    let a = slopes_2d(ax.points(), ay.points(), gx, 1);
-                    let b = slopes_2d(ax.points(), ay.points(), gy, 0);
-                    let fxy = a
-                        .iter()
-                        .zip(&b)
-                        .map(|(p, q)| match (p.is_nan(), q.is_nan()) {
-                            (false, false) => 0.5 * (p + q),
-                            (false, true) => *p,
-                            (true, false) => *q,
-                            (true, true) => f64::NAN,
-                        })
-                        .collect();
+                    let fxy = cross_derivative_from_slopes(ax.points(), ay.points(), gx, gy);
                     (gx.to_vec(), gy.to_vec(), fxy)
                 }
             };
