@@ -330,8 +330,9 @@ impl Cr16Tables {
         t
     }
 
-    /// CR16's physics bundle for one planet: Guillot (2010) boundary at τ = 2/3 with the
-    /// planet's albedo, Rogers et al. (2011) core of the planet's kind and mass, a Sun-like
+    /// CR16's physics bundle for one planet (the EOS pre-mixed and the opacity re-tabulated
+    /// for its composition, as `kelvin evolve` runs by default): Guillot (2010) boundary at
+    /// τ = 2/3 with the planet's albedo, Rogers et al. (2011) core of the planet's kind and mass, a Sun-like
     /// host (Ribas et al. 2005 XUV), CR16 escape.
     pub fn physics_for(&self, spec: &PlanetSpec) -> Result<Physics, EngineError> {
         let planet = spec.resolve()?;

@@ -436,7 +436,8 @@ fn find_radius(
 ) -> Result<Option<(f64, Shot)>, PhysicsError> {
     // The last shot that reached the core, with its ln R: every search below ends at one
     // (the upper end of its bracket moves only to a radius that reaches the core), so the
-    // caller gets the root's profile without shooting it again.
+    // caller gets the root's profile without shooting it again. Each probe keeps its profile
+    // for that (a push per integration step, < 1 % of a shot; the saved shot is one of ~20).
     let last_reaching: std::cell::RefCell<Option<(f64, Shot)>> = std::cell::RefCell::new(None);
     let root = |ln_r: Option<f64>| -> Result<Option<(f64, Shot)>, PhysicsError> {
         let Some(ln_r) = ln_r else { return Ok(None) };

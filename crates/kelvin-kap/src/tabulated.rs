@@ -60,6 +60,11 @@ pub const CELL_CHECK_TOL_DEX: f64 = 2.5e-4;
 /// enter only the Newton Jacobian, so they set how fast Newton converges, not where to.
 pub const CELL_CHECK_TOL_PARTIAL: f64 = 1e-2;
 
+/// Cells of tile column `tj` (along log R) that lie inside the grid.
+fn reachable_columns(tj: usize) -> usize {
+    CELLS_R.saturating_sub(tj * TILE_CELLS).min(TILE_CELLS)
+}
+
 /// log10 κ with its node slopes, and `frac_lowt`, on one tile.
 #[derive(Debug)]
 struct Tile {
@@ -152,8 +157,10 @@ impl Tabulated {
         let frac_lowt = Grid2::new(v.clone(), u.clone(), frac).ok()?;
         // Each cell's interpolant against the wrapped opacity at its centre.
         let mut deferred = [0u32; TILE_CELLS];
+        // Cells of the last tile along log R beyond the grid (log R > 12) are never looked up.
+        let cols = reachable_columns(tj);
         for (ci, row) in deferred.iter_mut().enumerate() {
-            for cj in 0..TILE_CELLS {
+            for cj in 0..cols {
                 let (i, j) = (ci + 1, cj + 1);
                 let (log10_t, log10_r) = (0.5 * (v[i] + v[i + 1]), 0.5 * (u[j] + u[j + 1]));
                 let ln_rho = (log10_r + 3.0 * log10_t - 18.0) * LN_10;
@@ -188,8 +195,10 @@ impl Tabulated {
     pub fn cells_built(&self) -> (usize, usize) {
         let mut deferred = 0;
         let mut built = 0;
-        for t in self.tiles.iter().filter_map(|t| t.get()).flatten() {
-            built += TILE_CELLS * TILE_CELLS;
+        for (k, t) in self.tiles.iter().enumerate() {
+            let Some(Some(t)) = t.get() else { continue };
+            let cols = reachable_columns(k % self.tiles_r);
+            built += TILE_CELLS * cols;
             deferred += t
                 .deferred
                 .iter()
@@ -218,8 +227,8 @@ impl Tabulated {
             .get(ti * self.tiles_r + tj)?
             .get_or_init(|| self.build_tile(ti, tj))
             .as_deref()?;
-        // The cell in the tile's grid (one halo node before its first), at the grid's own
-        // cell coordinates.
+        // The cell in the tile's grid (one halo node before its first), at the coordinates
+        // in the whole grid's cell (the tile's axes are the same nodes, equal to rounding).
         let (i, j) = (ci % TILE_CELLS + 1, cj % TILE_CELLS + 1);
         if tile.deferred[i - 1] & (1 << (j - 1)) != 0 {
             return None;

@@ -80,7 +80,8 @@ pub fn build_eos(cfg: &EosConfig) -> Result<Arc<dyn Eos>, PhysicsError> {
 pub struct SharedTables {
     /// The EOS of the `[eos]` section.
     pub eos: Arc<dyn Eos>,
-    /// The MESA r7623 opacity combination (Freedman low-T + OPAL GS98).
+    /// The MESA r7623 opacity combination (Freedman low-T + OPAL GS98), re-tabulated for the
+    /// composition (`kelvin_kap::Tabulated`) when `kap.tabulated` is on.
     pub opacity: Arc<dyn kelvin_api::Opacity>,
     /// The composition both were built for.
     pub composition: Composition,

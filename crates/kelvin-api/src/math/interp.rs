@@ -40,7 +40,7 @@ pub struct Axis {
     uniform: Option<(f64, f64)>,
     /// A non-uniform axis: 1/width of [`HINT_BINS_PER_CELL`]·(n − 1) equal bins over the
     /// axis, and per bin a cell at or below the one holding the bin's points, from which
-    /// [`Axis::locate`] walks up (usually no step, at most a few).
+    /// [`Axis::locate`] walks up (usually no step; at most the cells that share one bin).
     hint: Option<(f64, Vec<u32>)>,
 }
 
@@ -276,7 +276,8 @@ pub struct Grid2 {
     node: Vec<[f64; 4]>,
     /// Per cell (i·(ny−1) + j): the bicubic in power form on the unit cell
     /// ([`bicubic_power_coefficients`] of its corners), formed once here so that an
-    /// evaluation is 16 + 2 × 12 multiply-adds; non-finite where a corner is missing.
+    /// evaluation is about 30 multiply-adds by Horner's rule; non-finite where a corner is
+    /// missing.
     coef: Vec<[f64; 16]>,
 }
 

@@ -314,7 +314,8 @@ fn accumulate_avx2_fma<const NCH: usize, const NCHD: usize>(
 /// Σ_mn a_mn t_x^m t_y^n per field at `at` = [t_x, 1/h_x, t_y, 1/h_y] by Horner's rule, nested:
 /// g_m = Σ_n a_mn t_y^n (and h_m = ∂g_m/∂t_y for the gradient chunks), then the same in t_x:
 /// the value for every chunk, the gradient for the first `NCHD` (15 fused multiply-adds per
-/// value and 33 per value with gradient, each over a chunk's four fields side by side).
+/// value; with the gradient 28 and 12 multiplications, each over a chunk's four fields side by
+/// side, instead of 48 weights formed per call and 16 + 2 × 12 multiply-adds).
 #[inline(always)]
 #[allow(clippy::needless_range_loop)] // the lane index runs over several arrays in lockstep
 fn accumulate_portable<const NCH: usize, const NCHD: usize>(
