@@ -31,7 +31,7 @@
 //! Accuracy: against the wrapped SCvH95 EOS at the default steps, see the tests in
 //! `tests/premixed.rs` and docs/decisions.md.
 
-use crate::scvh95::grid::{FieldSpec, MultiGrid, Sample};
+use crate::scvh95::grid::{BuildOptions, FieldSpec, MultiGrid, Sample};
 use kelvin_api::{Composition, Dpt, Eos, EosError, EosState};
 use std::f64::consts::LN_10;
 use std::sync::{Arc, OnceLock};
@@ -248,7 +248,13 @@ impl Premixed {
             .collect();
         // A tile's axes are strictly increasing and its arrays have matching lengths, so the
         // build cannot fail; if it did, the tile would simply defer to the wrapped EOS.
-        TileGrid::with_slopes(x, y, &specs, &[0; 7])
+        // Only the tile's own cells (1 ..= TILE_CELLS; the halo nodes serve the slopes).
+        let own = 1..TILE_CELLS + 1;
+        let options = BuildOptions {
+            window: Some((own.clone(), own)),
+            lazy_tile_shift: None,
+        };
+        TileGrid::build(x, y, &specs, &[0; 7], &options)
             .ok()
             .map(Box::new)
     }

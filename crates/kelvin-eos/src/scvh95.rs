@@ -71,7 +71,15 @@ pub use parse::{parse_rho_crit, parse_table, CoexistencePoint, Isotherm, RawTabl
 
 use crate::dual::D2;
 use crate::ideal::{self, IdealSpecies};
-use grid::{slopes_2d, FieldSpec, MultiGrid, Sample, LANES};
+use grid::{slopes_2d, BuildOptions, FieldSpec, MultiGrid, Sample, LANES};
+
+/// The SCvH interpolants form their cells' coefficients per tile of 8 × 8 cells on first use:
+/// a track touches a fraction of the (log T, log P) plane, and a process then neither forms
+/// nor pages in the rest (≈ 13 MB formed at once).
+const LAZY: BuildOptions = BuildOptions {
+    window: None,
+    lazy_tile_shift: Some(3),
+};
 use kelvin_api::constants::{K_BOLTZMANN_CGS, M_HELIUM_CGS, M_HYDROGEN_CGS, M_U_CGS};
 use kelvin_api::{Composition, Dpt, Eos, EosError, EosState};
 use parse::*;
@@ -650,7 +658,7 @@ impl SpeciesTable {
         let share = sf.table_share();
         let zeros = vec![0.0; share.len()];
         spec.push(share_spec(&share, &zeros));
-        let grid = MultiGrid::with_slopes(sf.x.clone(), sf.y.clone(), &spec, &[0; NF + 1])
+        let grid = MultiGrid::build(sf.x.clone(), sf.y.clone(), &spec, &[0; NF + 1], &LAZY)
             .map_err(|e| sf.grid_error(e))?;
         Ok(Self { name, grid })
     }
@@ -715,7 +723,7 @@ impl JointTable {
         spec.push(share_spec(&share, &zeros));
         let mut group = group.to_vec();
         group.push(0);
-        let grid = MultiGrid::with_slopes(h.x.clone(), h.y.clone(), &spec, &group)
+        let grid = MultiGrid::build(h.x.clone(), h.y.clone(), &spec, &group, &LAZY)
             .map_err(|e| h.grid_error(e))?;
         Ok(Self { grid })
     }

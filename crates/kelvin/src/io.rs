@@ -60,23 +60,89 @@ pub enum OutputError {
 }
 
 /// `v` with 17 significant digits in the layout of `{:.16e}` (`-1.2500000000000000e-7`),
-/// from the shortest decimal that reads back as `v` (`{:e}`) padded with zeros: the same
-/// number when read, at a fraction of the cost of the exact 17-digit expansion, which took
-/// 7 % of a Kepler-36c `kelvin evolve` (36 657 profile numbers).
+/// from the shortest decimal that reads back as `v` padded with zeros: the same number when
+/// read, at a fraction of the cost of the exact 17-digit expansion (which took 7 % of a
+/// Kepler-36c `kelvin evolve`, 36 657 profile numbers). The shortest digits come from
+/// `zmij` (Schubfach), already a dependency of `serde_json`. `{v:e}` gives the same digits
+/// at ~5× the cost, except where two shortest decimals lie equally close (1 number in ~10⁴):
+/// there the last digit may differ, and both read back as `v`.
 fn push_sci17(out: &mut String, v: f64) {
-    const ZEROS: &str = "0000000000000000";
-    let start = out.len();
-    let _ = write!(out, "{v:e}");
-    let e_at = out[start..].find('e').map_or(out.len(), |k| start + k);
-    let decimals = out[start..e_at]
-        .find('.')
-        .map_or(0, |d| e_at - (start + d + 1));
-    let pad = &ZEROS[..16usize.saturating_sub(decimals)];
-    if decimals == 0 {
-        out.insert(e_at, '.');
-        out.insert_str(e_at + 1, pad);
+    let mut buf = zmij::Buffer::new();
+    let shortest = buf.format_finite(v).as_bytes();
+    // `shortest` is `[-]ddd.ddd` or `[-]d[.ddd]e±x`.
+    let (negative, body) = match shortest.split_first() {
+        Some((b'-', rest)) => (true, rest),
+        _ => (false, shortest),
+    };
+    let (mantissa, exp10) = match body.iter().position(|&b| b == b'e') {
+        Some(k) => (&body[..k], parse_exponent(&body[k + 1..])),
+        None => (body, 0),
+    };
+    let (int, frac) = match mantissa.iter().position(|&b| b == b'.') {
+        Some(k) => (&mantissa[..k], &mantissa[k + 1..]),
+        None => (mantissa, &[][..]),
+    };
+    // The significant digits split in two runs (before and after the point) and the decimal
+    // exponent of the first one.
+    let int_sig = int
+        .iter()
+        .position(|&b| b != b'0')
+        .map_or(&[][..], |k| &int[k..]);
+    let (first_run, second_run, exponent) = if int_sig.is_empty() {
+        match frac.iter().position(|&b| b != b'0') {
+            // 0.000ddd: the exponent counts the zeros after the point.
+            Some(z) => (&frac[z..], &[][..], exp10 - 1 - z as i32),
+            None => (&b"0"[..], &[][..], 0),
+        }
     } else {
-        out.insert_str(e_at, pad);
+        (int_sig, frac, exp10 + int_sig.len() as i32 - 1)
+    };
+    // [-]d.dddddddddddddddde[-]x: at most 25 bytes; 17 significant digits padded with zeros.
+    let mut o = [b'0'; 32];
+    let mut len = 0;
+    if negative {
+        o[0] = b'-';
+        len = 1;
+    }
+    o[len] = first_run[0];
+    o[len + 1] = b'.';
+    let mut digits = o[len + 2..len + 18].iter_mut();
+    for (slot, &d) in (&mut digits).zip(first_run[1..].iter().chain(second_run)) {
+        *slot = d;
+    }
+    len += 18;
+    o[len] = b'e';
+    len += 1;
+    if exponent < 0 {
+        o[len] = b'-';
+        len += 1;
+    }
+    let magnitude = exponent.unsigned_abs();
+    for place in [100, 10, 1] {
+        if magnitude >= place || place == 1 {
+            // A decimal digit: < 10.
+            o[len] = b'0' + ((magnitude / place) % 10) as u8;
+            len += 1;
+        }
+    }
+    // Only ASCII was written.
+    out.push_str(std::str::from_utf8(&o[..len]).unwrap_or("NaN"));
+}
+
+/// The decimal exponent `[±]x` of a shortest-decimal string.
+fn parse_exponent(text: &[u8]) -> i32 {
+    let (negative, digits) = match text.split_first() {
+        Some((b'-', rest)) => (true, rest),
+        Some((b'+', rest)) => (false, rest),
+        _ => (false, text),
+    };
+    let magnitude = digits.iter().fold(0i32, |acc, &d| {
+        10 * acc + i32::from(d.wrapping_sub(b'0') % 10)
+    });
+    if negative {
+        -magnitude
+    } else {
+        magnitude
     }
 }
 

@@ -148,27 +148,36 @@ impl Axis {
 /// to NaN neighbours; NaN where `f` itself is NaN or isolated. Shared by every table
 /// interpolant of kelvin, so they all use the same slopes.
 pub fn node_slopes(x: &[f64], f: &[f64]) -> Vec<f64> {
+    let mut out = vec![f64::NAN; x.len()];
+    node_slopes_strided(x, f, 1, &mut out);
+    out
+}
+
+/// [`node_slopes`] of the samples `f[k · stride]` (k < `x.len()`), written to
+/// `out[k · stride]`: a row or column of a table stored `[i * ny + j]`, in place.
+fn node_slopes_strided(x: &[f64], f: &[f64], stride: usize, out: &mut [f64]) {
     let n = x.len();
-    (0..n)
-        .map(|i| {
-            if f[i].is_nan() {
-                return f64::NAN;
-            }
-            let left = (i > 0 && !f[i - 1].is_nan()).then(|| i - 1);
-            let right = (i + 1 < n && !f[i + 1].is_nan()).then_some(i + 1);
+    let at = |k: usize| f[k * stride];
+    for i in 0..n {
+        let fi = at(i);
+        out[i * stride] = if fi.is_nan() {
+            f64::NAN
+        } else {
+            let left = (i > 0 && !at(i - 1).is_nan()).then(|| i - 1);
+            let right = (i + 1 < n && !at(i + 1).is_nan()).then_some(i + 1);
             match (left, right) {
                 (Some(l), Some(r)) => {
                     let h0 = x[i] - x[l];
                     let h1 = x[r] - x[i];
-                    (h0 * h0 * f[r] - h1 * h1 * f[l] + (h1 * h1 - h0 * h0) * f[i])
+                    (h0 * h0 * at(r) - h1 * h1 * at(l) + (h1 * h1 - h0 * h0) * fi)
                         / (h0 * h1 * (h0 + h1))
                 }
-                (Some(l), None) => (f[i] - f[l]) / (x[i] - x[l]),
-                (None, Some(r)) => (f[r] - f[i]) / (x[r] - x[i]),
+                (Some(l), None) => (fi - at(l)) / (x[i] - x[l]),
+                (None, Some(r)) => (at(r) - fi) / (x[r] - x[i]),
                 (None, None) => f64::NAN,
             }
-        })
-        .collect()
+        };
+    }
 }
 
 /// Cubic Hermite basis at `t` ∈ [0, 1] for a cell of width `h`: returns the value and the
@@ -282,23 +291,26 @@ pub struct Grid2 {
 }
 
 /// Node slopes along x of `vals[i * ny + j]` (each column j by [`node_slopes`]).
-fn slopes_along_x(x: &[f64], ny: usize, vals: &[f64]) -> Vec<f64> {
-    let nx = x.len();
-    let mut out = vec![f64::NAN; nx * ny];
-    for j in 0..ny {
-        let col: Vec<f64> = (0..nx).map(|i| vals[i * ny + j]).collect();
-        for (i, s) in node_slopes(x, &col).into_iter().enumerate() {
-            out[i * ny + j] = s;
+pub fn slopes_along_x(x: &[f64], ny: usize, vals: &[f64]) -> Vec<f64> {
+    let mut out = vec![f64::NAN; vals.len()];
+    if ny > 0 && vals.len() == x.len() * ny {
+        for j in 0..ny {
+            node_slopes_strided(x, &vals[j..], ny, &mut out[j..]);
         }
     }
     out
 }
 
 /// Node slopes along y of `vals[i * ny + j]` (each row i by [`node_slopes`]).
-fn slopes_along_y(y: &[f64], vals: &[f64]) -> Vec<f64> {
-    vals.chunks_exact(y.len())
-        .flat_map(|row| node_slopes(y, row))
-        .collect()
+pub fn slopes_along_y(y: &[f64], vals: &[f64]) -> Vec<f64> {
+    let mut out = vec![f64::NAN; vals.len()];
+    for (row, o) in vals
+        .chunks_exact(y.len())
+        .zip(out.chunks_exact_mut(y.len()))
+    {
+        node_slopes_strided(y, row, 1, o);
+    }
+    out
 }
 
 /// The cross-derivative ∂²f/∂x∂y at the nodes from node slopes `fx` = ∂f/∂x and `fy` = ∂f/∂y

@@ -14,27 +14,18 @@
 //! Node slopes come from [`kelvin_api::math::node_slopes`].
 
 use kelvin_api::math::{
-    bicubic_power_coefficients, cross_derivative_from_slopes, node_slopes, Axis, InterpError,
+    bicubic_power_coefficients, cross_derivative_from_slopes, slopes_along_x, slopes_along_y, Axis,
+    InterpError,
 };
+use std::sync::OnceLock;
 
 /// Node slopes of every field along x (`dir = 0`) or y (`dir = 1`); `vals[i * ny + j]`.
 pub(crate) fn slopes_2d(x: &[f64], y: &[f64], vals: &[f64], dir: usize) -> Vec<f64> {
-    let (nx, ny) = (x.len(), y.len());
-    let mut out = vec![f64::NAN; nx * ny];
     if dir == 0 {
-        for j in 0..ny {
-            let col: Vec<f64> = (0..nx).map(|i| vals[i * ny + j]).collect();
-            for (i, s) in node_slopes(x, &col).into_iter().enumerate() {
-                out[i * ny + j] = s;
-            }
-        }
+        slopes_along_x(x, y.len(), vals)
     } else {
-        for i in 0..nx {
-            let row = &vals[i * ny..(i + 1) * ny];
-            out[i * ny..(i + 1) * ny].copy_from_slice(&node_slopes(y, row));
-        }
+        slopes_along_y(y, vals)
     }
-    out
 }
 
 /// One field to build: values and, optionally, tabulated node slopes (∂/∂x, ∂/∂y).
@@ -69,12 +60,31 @@ pub(crate) struct MultiGrid<const NCH: usize, const NCHD: usize> {
     ax: Axis,
     ay: Axis,
     /// Per cell (i·(ny−1) + j): bit g set when all four corners of every field of group g
-    /// are present.
+    /// are present (and the cell lies in the build window).
     cell_ok: Vec<u8>,
-    /// Per cell: index of its first chunk in `coef` (meaningful where `cell_ok` ≠ 0).
+    /// Per cell: index of its first chunk in its tile's block (meaningful where `cell_ok` ≠ 0).
     cell_block: Vec<u32>,
-    /// The chunks of the cells with some coverage, `NCH` consecutive ones per cell.
-    coef: Vec<Chunk>,
+    /// Cells are grouped in square tiles of 2^`tile_shift` cells a side; tile
+    /// (i >> tile_shift, j >> tile_shift) is `tiles[ti · tiles_y + tj]`.
+    tile_shift: u32,
+    tiles_y: usize,
+    /// Per tile: the chunks of its covered cells, `NCH` consecutive ones per cell, formed on
+    /// the tile's first use (lazy grids) or at build time.
+    tiles: Vec<OnceLock<Box<[Chunk]>>>,
+    /// Hermite node data `[f, ∂f/∂x, ∂f/∂y, ∂²f/∂x∂y]` per field and node (n = i·ny + j),
+    /// kept while tiles remain to be formed; empty for grids formed at build time.
+    nodes: Vec<Vec<[f64; 4]>>,
+}
+
+/// How [`MultiGrid::build`] forms the power-form coefficients.
+#[derive(Debug, Clone)]
+pub(crate) struct BuildOptions {
+    /// Only cells (i, j) with i in `.0` and j in `.1` are formed; the others are left
+    /// uncovered (e.g. the halo cells of a tile whose nodes are there only for slopes).
+    pub window: Option<(std::ops::Range<usize>, std::ops::Range<usize>)>,
+    /// `Some(k)`: coefficients are formed per tile of 2^k × 2^k cells on its first use
+    /// (the node data are kept until then); `None`: all at build time.
+    pub lazy_tile_shift: Option<u32>,
 }
 
 /// Values of all fields and gradients of the first `4·NCHD` fields at one point; field `k`
@@ -122,11 +132,33 @@ impl<const NCH: usize, const NCHD: usize> MultiGrid<NCH, NCHD> {
     /// derivatives; its cross-derivative is the average of ∂/∂y of the x-slopes and ∂/∂x of
     /// the y-slopes by the three-point formula. `group[k]` (< 8) is the coverage group of
     /// field k. Fewer than `4·NCH` fields may be given: the rest are zero padding.
+    #[cfg(test)]
     pub(crate) fn with_slopes(
         x: Vec<f64>,
         y: Vec<f64>,
         fields: &[FieldSpec<'_>],
         group: &[u8],
+    ) -> Result<Self, InterpError> {
+        Self::build(
+            x,
+            y,
+            fields,
+            group,
+            &BuildOptions {
+                window: None,
+                lazy_tile_shift: None,
+            },
+        )
+    }
+
+    /// As [`Self::with_slopes`], with the cells formed and when (see [`BuildOptions`]). The
+    /// interpolant on a formed cell does not depend on the options.
+    pub(crate) fn build(
+        x: Vec<f64>,
+        y: Vec<f64>,
+        fields: &[FieldSpec<'_>],
+        group: &[u8],
+        options: &BuildOptions,
     ) -> Result<Self, InterpError> {
         let (nx, ny) = (x.len(), y.len());
         let nf = fields.len();
@@ -151,10 +183,11 @@ impl<const NCH: usize, const NCHD: usize> MultiGrid<NCH, NCHD> {
         }
         let ax = Axis::new(x)?;
         let ay = Axis::new(y)?;
-        // Hermite node data per field: [f, ∂f/∂x, ∂f/∂y, ∂²f/∂x∂y] at node n, index n·4 + c.
-        let mut node = vec![[0.0; 4]; 0];
+        // Hermite node data per field: [f, ∂f/∂x, ∂f/∂y, ∂²f/∂x∂y] at node n.
         let mut nodes = Vec::with_capacity(nf);
-        for spec in fields {
+        // Per node: bit g set when some field of group g lacks a finite datum there.
+        let mut node_bad = vec![0u8; nx * ny];
+        for (spec, &g) in fields.iter().zip(group) {
             let vals = spec.values;
             let (fx, fy, fxy) = match spec.slopes {
                 None => {
@@ -168,56 +201,108 @@ impl<const NCH: usize, const NCHD: usize> MultiGrid<NCH, NCHD> {
                     (gx.to_vec(), gy.to_vec(), fxy)
                 }
             };
-            node.clear();
-            for n in 0..nx * ny {
-                let v = vals[n];
-                // As Grid2: an existing node whose cross-derivative cannot be formed gets 0.
-                let c = if v.is_nan() || !fxy[n].is_nan() {
-                    fxy[n]
-                } else {
-                    0.0
-                };
-                node.push([v, fx[n], fy[n], c]);
+            let node: Vec<[f64; 4]> = (0..nx * ny)
+                .map(|n| {
+                    let v = vals[n];
+                    // As Grid2: an existing node whose cross-derivative cannot be formed gets 0.
+                    let c = if v.is_nan() || !fxy[n].is_nan() {
+                        fxy[n]
+                    } else {
+                        0.0
+                    };
+                    [v, fx[n], fy[n], c]
+                })
+                .collect();
+            for (bad, d) in node_bad.iter_mut().zip(&node) {
+                if d.iter().any(|v| !v.is_finite()) {
+                    *bad |= 1 << g;
+                }
             }
-            nodes.push(node.clone());
+            nodes.push(node);
         }
         let used = group.iter().fold(0u8, |m, &g| m | (1 << g));
-        let xs = ax.points();
-        let ys = ay.points();
-        let mut cell_ok = vec![0u8; (nx - 1) * (ny - 1)];
-        let mut cell_block = vec![u32::MAX; (nx - 1) * (ny - 1)];
-        let mut coef = Vec::with_capacity((nx - 1) * (ny - 1) * NCH);
-        for i in 0..nx - 1 {
-            for j in 0..ny - 1 {
+        let (cells_x, cells_y) = (nx - 1, ny - 1);
+        let (wi, wj) = options.window.clone().unwrap_or((0..cells_x, 0..cells_y));
+        // A grid formed at build time is one tile.
+        let tile_shift = options.lazy_tile_shift.unwrap_or(usize::BITS - 1);
+        let tiles_x = (cells_x.saturating_sub(1) >> tile_shift) + 1;
+        let tiles_y = (cells_y.saturating_sub(1) >> tile_shift) + 1;
+        let mut cell_ok = vec![0u8; cells_x * cells_y];
+        let mut cell_block = vec![u32::MAX; cells_x * cells_y];
+        let mut tile_chunks = vec![0usize; tiles_x * tiles_y];
+        for i in 0..cells_x {
+            for j in 0..cells_y {
+                if !(wi.contains(&i) && wj.contains(&j)) {
+                    continue;
+                }
+                let bad = node_bad[i * ny + j]
+                    | node_bad[i * ny + j + 1]
+                    | node_bad[(i + 1) * ny + j]
+                    | node_bad[(i + 1) * ny + j + 1];
+                let cell = i * cells_y + j;
+                cell_ok[cell] = used & !bad;
+                if cell_ok[cell] == 0 {
+                    continue;
+                }
+                let t = (i >> tile_shift) * tiles_y + (j >> tile_shift);
+                cell_block[cell] =
+                    u32::try_from(tile_chunks[t]).map_err(|_| InterpError::Shape {
+                        expected: u32::MAX as usize,
+                        got: tile_chunks[t],
+                    })?;
+                tile_chunks[t] += NCH;
+            }
+        }
+        let mut grid = Self {
+            ax,
+            ay,
+            cell_ok,
+            cell_block,
+            tile_shift,
+            tiles_y,
+            tiles: (0..tiles_x * tiles_y).map(|_| OnceLock::new()).collect(),
+            nodes,
+        };
+        if options.lazy_tile_shift.is_none() {
+            for t in 0..grid.tiles.len() {
+                let block = grid.form_tile(t);
+                // The lock is fresh: it cannot already hold a value.
+                let _ = grid.tiles[t].set(block);
+            }
+            grid.nodes = Vec::new();
+        }
+        Ok(grid)
+    }
+
+    /// The power-form coefficients of the covered cells of tile `t`, in the order of
+    /// `cell_block`.
+    fn form_tile(&self, t: usize) -> Box<[Chunk]> {
+        let (ti, tj) = (t / self.tiles_y, t % self.tiles_y);
+        let (nx, ny) = (self.ax.len(), self.ay.len());
+        let side = 1usize << self.tile_shift.min(usize::BITS - 2);
+        let rows = (ti * side)..((ti + 1).saturating_mul(side)).min(nx - 1);
+        let cols = (tj * side)..((tj + 1).saturating_mul(side)).min(ny - 1);
+        let xs = self.ax.points();
+        let ys = self.ay.points();
+        let mut coef = Vec::new();
+        for i in rows {
+            for j in cols.clone() {
+                let cell = i * (ny - 1) + j;
+                if self.cell_ok[cell] == 0 {
+                    continue;
+                }
                 let corners = [
                     i * ny + j,
                     i * ny + j + 1,
                     (i + 1) * ny + j,
                     (i + 1) * ny + j + 1,
                 ];
-                let mut bad = 0u8;
-                for (fi, nd) in nodes.iter().enumerate() {
-                    if corners
-                        .iter()
-                        .any(|&n| nd[n].iter().any(|v| !v.is_finite()))
-                    {
-                        bad |= 1 << group[fi];
-                    }
-                }
-                let cell = i * (ny - 1) + j;
-                cell_ok[cell] = used & !bad;
-                if cell_ok[cell] == 0 {
-                    continue;
-                }
-                cell_block[cell] = u32::try_from(coef.len()).map_err(|_| InterpError::Shape {
-                    expected: u32::MAX as usize,
-                    got: coef.len(),
-                })?;
                 let (hx, hy) = (xs[i + 1] - xs[i], ys[j + 1] - ys[j]);
                 let base = coef.len();
+                debug_assert_eq!(base, self.cell_block[cell] as usize);
                 coef.resize(base + NCH, [[0.0; LANES]; 16]);
                 let block = &mut coef[base..];
-                for (fi, nd) in nodes.iter().enumerate() {
+                for (fi, nd) in self.nodes.iter().enumerate() {
                     let a = bicubic_power_coefficients(&corners.map(|n| nd[n]), hx, hy);
                     for (k, &v) in a.iter().enumerate() {
                         block[fi / LANES][k][fi % LANES] = v;
@@ -225,14 +310,7 @@ impl<const NCH: usize, const NCHD: usize> MultiGrid<NCH, NCHD> {
                 }
             }
         }
-        coef.shrink_to_fit();
-        Ok(Self {
-            ax,
-            ay,
-            cell_ok,
-            cell_block,
-            coef,
-        })
+        coef.into_boxed_slice()
     }
 
     /// All fields at (x, y) into `out`; returns the groups (bit mask) whose cell is complete,
@@ -265,8 +343,10 @@ impl<const NCH: usize, const NCHD: usize> MultiGrid<NCH, NCHD> {
         if ok == 0 {
             return Some(0);
         }
+        let t = (i >> self.tile_shift) * self.tiles_y + (j >> self.tile_shift);
+        let coef = self.tiles.get(t)?.get_or_init(|| self.form_tile(t));
         let b = *self.cell_block.get(cell)? as usize;
-        let chunks: &[Chunk; NCH] = self.coef.get(b..b + NCH)?.try_into().ok()?;
+        let chunks: &[Chunk; NCH] = coef.get(b..b + NCH)?.try_into().ok()?;
         let xs = self.ax.points();
         let ys = self.ay.points();
         let hx = xs[i + 1] - xs[i];
@@ -473,5 +553,73 @@ mod tests {
         assert!(n > 250, "{n}");
         assert!(m.eval(1.99, 4.1, &mut q).is_none());
         assert!(m.eval(2.1, 4.81, &mut q).is_none());
+    }
+
+    /// Tiles formed on first use give the interpolant formed at build time bit for bit, in
+    /// every cell and at the tile seams; a build window leaves the cells outside it uncovered
+    /// and the cells inside unchanged.
+    #[test]
+    fn lazy_tiles_and_windows_do_not_change_the_interpolant() {
+        let x: Vec<f64> = (0..11)
+            .map(|i| 1.0 + 0.1 * i as f64 + 0.003 * (i * i) as f64)
+            .collect();
+        let y: Vec<f64> = (0..9).map(|j| -2.0 + 0.25 * j as f64).collect();
+        let fields: Vec<Vec<f64>> = (0..5)
+            .map(|k| {
+                x.iter()
+                    .flat_map(|&a| {
+                        y.iter().map(move |&b| {
+                            // A ragged NaN corner in field 3.
+                            if k == 3 && a > 1.8 && b > 0.0 {
+                                f64::NAN
+                            } else {
+                                (a * (k as f64 + 1.0)).sin() * b.exp() + a * b
+                            }
+                        })
+                    })
+                    .collect()
+            })
+            .collect();
+        let spec: Vec<FieldSpec> = fields
+            .iter()
+            .map(|f| FieldSpec {
+                values: f,
+                slopes: None,
+            })
+            .collect();
+        let group = [0, 0, 0, 1, 0];
+        let eager = MultiGrid::<2, 1>::with_slopes(x.clone(), y.clone(), &spec, &group).unwrap();
+        let options = |window, lazy_tile_shift| BuildOptions {
+            window,
+            lazy_tile_shift,
+        };
+        let lazy =
+            MultiGrid::<2, 1>::build(x.clone(), y.clone(), &spec, &group, &options(None, Some(1)))
+                .unwrap();
+        let window = Some((2..7, 1..5));
+        let windowed =
+            MultiGrid::<2, 1>::build(x.clone(), y.clone(), &spec, &group, &options(window, None))
+                .unwrap();
+        let (mut p, mut q, mut r) = (Sample::default(), Sample::default(), Sample::default());
+        let mut inside = 0;
+        for a in (0..=60).map(|k| x[0] + (x[10] - x[0]) * k as f64 / 60.0) {
+            for b in (0..=40).map(|k| y[0] + (y[8] - y[0]) * k as f64 / 40.0) {
+                let m_eager = eager.eval(a, b, &mut p);
+                assert_eq!(lazy.eval(a, b, &mut q), m_eager, "coverage at {a} {b}");
+                assert_eq!(format!("{p:?}"), format!("{q:?}"), "at {a} {b}");
+                let (i, _) = eager.ax.locate(a).unwrap();
+                let (j, _) = eager.ay.locate(b).unwrap();
+                let m_window = windowed.eval(a, b, &mut r);
+                if (2..7).contains(&i) && (1..5).contains(&j) {
+                    inside += 1;
+                    assert_eq!(m_window, m_eager);
+                    assert_eq!(format!("{p:?}"), format!("{r:?}"), "at {a} {b}");
+                } else {
+                    assert_eq!(m_window, Some(0), "outside the window at {a} {b}");
+                }
+            }
+        }
+        assert!(inside > 300, "{inside}");
+        assert!(lazy.tiles.len() > 1 && eager.tiles.len() == 1);
     }
 }
