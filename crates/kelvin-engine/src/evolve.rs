@@ -349,8 +349,9 @@ pub fn total_energy(model: &Model, sys: &System, cv_mcore: f64) -> f64 {
     let n = model.n();
     let m_face = model.m_face();
     let mut e = 0.0;
+    // r³ at the top face of zone k (the bottom face of zone k − 1, formed once).
+    let mut r_top3 = model.ln_r.first().map_or(0.0, |&ln_r| (3.0 * ln_r).exp());
     for k in 0..n {
-        let r_top3 = (3.0 * model.ln_r[k]).exp();
         let r_bot3 = if k + 1 < n {
             (3.0 * model.ln_r[k + 1]).exp()
         } else {
@@ -359,6 +360,7 @@ pub fn total_energy(model: &Model, sys: &System, cv_mcore: f64) -> f64 {
         let r_c = (0.5 * (r_top3 + r_bot3)).cbrt();
         let m_c = m_face[k] - 0.5 * model.dm[k];
         e += model.dm[k] * (sys.zones[k].u - G_CGS * m_c / r_c);
+        r_top3 = r_bot3;
     }
     e + cv_mcore * model.ln_t[n - 1].exp()
 }

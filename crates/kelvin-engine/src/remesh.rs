@@ -29,21 +29,31 @@ pub fn remove_mass(
 ) -> f64 {
     let mut rem = dm_remove;
     let mut removed = 0.0;
-    while rem > 0.0 && model.n() > 2 {
-        if model.dm[0] > rem {
-            model.dm[0] -= rem;
+    // Whole outer zones used up, dropped at once below (one shift of each array, not one
+    // per zone: a step of a mass-losing planet can use up dozens of the thin outer zones).
+    let mut gone = 0;
+    while rem > 0.0 && model.n() - gone > 2 {
+        if model.dm[gone] > rem {
+            model.dm[gone] -= rem;
             removed += rem;
             rem = 0.0;
         } else {
-            rem -= model.dm[0];
-            removed += model.dm[0];
-            model.dm.remove(0);
-            model.ln_r.remove(0);
-            model.l.remove(0);
-            model.ln_p.remove(0);
-            model.ln_t.remove(0);
-            s_prev.remove(0);
-            ds_prev.remove(0);
+            rem -= model.dm[gone];
+            removed += model.dm[gone];
+            gone += 1;
+        }
+    }
+    if gone > 0 {
+        for v in [
+            &mut model.dm,
+            &mut model.ln_r,
+            &mut model.l,
+            &mut model.ln_p,
+            &mut model.ln_t,
+            s_prev,
+            ds_prev,
+        ] {
+            v.drain(..gone);
         }
     }
     removed

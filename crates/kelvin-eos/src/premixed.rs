@@ -37,7 +37,7 @@ use std::f64::consts::LN_10;
 use std::sync::{Arc, OnceLock};
 
 /// Cells per tile side.
-pub const TILE_CELLS: usize = 16;
+pub const TILE_CELLS: usize = 8;
 
 /// Nodes per tile side: the tile's cells plus a one-node halo on each side.
 const TILE_NODES: usize = TILE_CELLS + 3;

@@ -284,7 +284,15 @@ impl<const NCH: usize, const NCHD: usize> MultiGrid<NCH, NCHD> {
         let cols = (tj * side)..((tj + 1).saturating_mul(side)).min(ny - 1);
         let xs = self.ax.points();
         let ys = self.ay.points();
-        let mut coef = Vec::new();
+        // Sized at once: growing it cell by cell would copy and page in up to twice as much.
+        let covered = rows
+            .clone()
+            .map(|i| {
+                let row = &self.cell_ok[i * (ny - 1)..(i + 1) * (ny - 1)];
+                row[cols.clone()].iter().filter(|&&ok| ok != 0).count()
+            })
+            .sum::<usize>();
+        let mut coef = Vec::with_capacity(covered * NCH);
         for i in rows {
             for j in cols.clone() {
                 let cell = i * (ny - 1) + j;

@@ -90,12 +90,12 @@ pub fn parse_table(name: &str, text: &str) -> Result<RawTable, EosError> {
         .lines()
         .enumerate()
         .map(|(i, l)| (i + 1, l))
-        .filter(|(_, l)| !l.trim().is_empty());
+        .filter(|(_, l)| !l.trim_ascii().is_empty());
     let mut isotherms: Vec<Isotherm> = Vec::new();
     let mut step: Option<f64> = None;
     let mut first: Option<f64> = None;
     while let Some((ln, header)) = lines.next() {
-        let toks: Vec<&str> = header.split_whitespace().collect();
+        let toks: Vec<&str> = header.split_ascii_whitespace().collect();
         if toks.len() != 2 {
             return Err(err(
                 name,
@@ -147,21 +147,25 @@ pub fn parse_table(name: &str, text: &str) -> Result<RawTable, EosError> {
                     ),
                 ));
             };
-            let toks: Vec<&str> = row.split_whitespace().collect();
-            if toks.len() != N_COLUMNS {
+            // The tables are ASCII: ASCII whitespace splits them (several times faster than
+            // the Unicode-aware split, which dominated the parse).
+            let mut r = [0.0; N_COLUMNS];
+            let mut count = 0;
+            for t in row.split_ascii_whitespace() {
+                if let Some(slot) = r.get_mut(count) {
+                    *slot = number(name, rl, t, format_args!("column {}", count + 1))?;
+                }
+                count += 1;
+            }
+            if count != N_COLUMNS {
                 return Err(err(
                     name,
                     rl,
                     format!(
-                        "row {} of isotherm log T = {log10_t}: expected {N_COLUMNS} columns, found {}",
+                        "row {} of isotherm log T = {log10_t}: expected {N_COLUMNS} columns, found {count}",
                         k + 1,
-                        toks.len()
                     ),
                 ));
-            }
-            let mut r = [0.0; N_COLUMNS];
-            for (c, t) in toks.iter().enumerate() {
-                r[c] = number(name, rl, t, format_args!("column {}", c + 1))?;
             }
             if k == 0 {
                 match first {

@@ -683,21 +683,27 @@ impl Guillot10 {
             let p = s.exp();
             Ok(([ln_kappa.exp() * p / g, -p / (ln_rho.exp() * g)], ln_t))
         };
-        // One RK4 step of length h from (s, y); returns (y_new, ln T at the end,
-        // dτ/ds at the end).
-        let step =
-            |s: f64, y: [f64; 2], ln_t: f64, h: f64| -> Result<([f64; 2], f64, f64), AtmError> {
-                let (k1, lt1) = deriv(s, y[0], ln_t)?;
-                let (k2, lt2) = deriv(s + 0.5 * h, y[0] + 0.5 * h * k1[0], lt1)?;
-                let (k3, lt3) = deriv(s + 0.5 * h, y[0] + 0.5 * h * k2[0], lt2)?;
-                let (k4, lt4) = deriv(s + h, y[0] + h * k3[0], lt3)?;
-                let yn = [
-                    y[0] + h / 6.0 * (k1[0] + 2.0 * k2[0] + 2.0 * k3[0] + k4[0]),
-                    y[1] + h / 6.0 * (k1[1] + 2.0 * k2[1] + 2.0 * k3[1] + k4[1]),
-                ];
-                let (ke, lte) = deriv(s + h, yn[0], lt4)?;
-                Ok((yn, lte, ke[0]))
-            };
+        // One RK4 step of length h from (s, y), whose derivatives there are `start`
+        // (`deriv(s, y[0], ln_t)`, formed once per start point: the Newton iterations on the
+        // step length below all start from it); returns (y_new, ln T at the end, the
+        // derivatives at the end).
+        type Start = ([f64; 2], f64);
+        let step = |s: f64,
+                    y: [f64; 2],
+                    start: Start,
+                    h: f64|
+         -> Result<([f64; 2], f64, [f64; 2]), AtmError> {
+            let (k1, lt1) = start;
+            let (k2, lt2) = deriv(s + 0.5 * h, y[0] + 0.5 * h * k1[0], lt1)?;
+            let (k3, lt3) = deriv(s + 0.5 * h, y[0] + 0.5 * h * k2[0], lt2)?;
+            let (k4, lt4) = deriv(s + h, y[0] + h * k3[0], lt3)?;
+            let yn = [
+                y[0] + h / 6.0 * (k1[0] + 2.0 * k2[0] + 2.0 * k3[0] + k4[0]),
+                y[1] + h / 6.0 * (k1[1] + 2.0 * k2[1] + 2.0 * k3[1] + k4[1]),
+            ];
+            let (ke, lte) = deriv(s + h, yn[0], lt4)?;
+            Ok((yn, lte, ke))
+        };
         let start = [bc.tau, input.r_cm];
         let max_span = 50.0; // |Δ ln P| searched for τ = ⅔ before giving up.
 
@@ -724,14 +730,15 @@ impl Guillot10 {
                 if (s - bc.ln_p).abs() > max_span {
                     return Err(not_reached(y[0], s, "tau levels off as P -> 0"));
                 }
-                let (yn, ltn, _) = step(s, y, ln_t, dir * h0)
-                    .map_err(|_| not_reached(y[0], s, "atmosphere model failed on the way"))?;
+                let failed = |_| not_reached(y[0], s, "atmosphere model failed on the way");
+                let at_start = deriv(s, y[0], ln_t).map_err(failed)?;
+                let (yn, ltn, _) = step(s, y, at_start, dir * h0).map_err(failed)?;
                 if (yn[0] - target) * (y[0] - target) <= 0.0 {
                     // Newton on the step length h ∈ (0, h0]: τ(h) = ⅔.
                     let mut h = dir * h0 * (y[0] - target) / (y[0] - yn[0]);
                     let mut out = (yn, ltn);
                     for _ in 0..20 {
-                        let (yh, lth, dtau) = step(s, y, ln_t, h)?;
+                        let (yh, lth, [dtau, _]) = step(s, y, at_start, h)?;
                         out = (yh, lth);
                         let err = yh[0] - target;
                         if err.abs() <= 1e-13 {
@@ -760,7 +767,7 @@ impl Guillot10 {
         let h = span / n as f64;
         let (mut s, mut y, mut ln_t) = (bc.ln_p, start, bc.ln_t);
         for _ in 0..n {
-            let (yn, ltn, _) = match step(s, y, ln_t, h) {
+            let (yn, ltn, _) = match deriv(s, y[0], ln_t).and_then(|k1| step(s, y, k1, h)) {
                 Ok(x) => x,
                 Err(_) if allow_interior && span > 0.0 => {
                     return Ok(Photospheres {
