@@ -69,4 +69,16 @@ pub trait Opacity: Send + Sync {
 
     /// κ and its partials at (ln ρ, ln T).
     fn kappa(&self, comp: &Composition, ln_rho: f64, ln_t: f64) -> Result<KapState, KapError>;
+
+    /// As [`Opacity::kappa`], for callers that read only κ and its partials (the structure
+    /// equations and the atmosphere): an implementation may leave
+    /// [`KapState::frac_lowt`] NaN where forming it costs time. By default, [`Opacity::kappa`].
+    fn kappa_without_fraction(
+        &self,
+        comp: &Composition,
+        ln_rho: f64,
+        ln_t: f64,
+    ) -> Result<KapState, KapError> {
+        self.kappa(comp, ln_rho, ln_t)
+    }
 }

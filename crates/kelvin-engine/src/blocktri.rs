@@ -19,6 +19,7 @@ struct Lu4 {
 
 impl Lu4 {
     /// Factorises `m`; `None` if a pivot vanishes (singular block).
+    #[inline(always)]
     fn new(m: &Block) -> Option<Self> {
         let mut lu = *m;
         let mut perm = [0, 1, 2, 3];
@@ -50,6 +51,7 @@ impl Lu4 {
         Some(Self { lu, perm })
     }
 
+    #[inline(always)]
     fn solve(&self, b: &[f64; 4]) -> [f64; 4] {
         let mut y = [0.0; 4];
         for i in 0..4 {
@@ -71,6 +73,7 @@ impl Lu4 {
 
     /// LU⁻¹ m, all four columns at once: the substitutions of [`Lu4::solve`] row by row, each
     /// row a 4-vector over the columns (the same operations per element, in the same order).
+    #[inline(always)]
     fn solve_mat(&self, m: &Block) -> Block {
         let mut y = ZERO;
         for i in 0..4 {
@@ -101,6 +104,7 @@ impl Lu4 {
     }
 }
 
+#[inline(always)]
 fn mat_mul(a: &Block, b: &Block) -> Block {
     let mut out = ZERO;
     for i in 0..4 {
@@ -116,6 +120,7 @@ fn mat_mul(a: &Block, b: &Block) -> Block {
     out
 }
 
+#[inline(always)]
 fn mat_vec(a: &Block, x: &[f64; 4]) -> [f64; 4] {
     let mut out = [0.0; 4];
     for i in 0..4 {
@@ -133,6 +138,41 @@ pub fn solve(a: &[Block], b: &[Block], c: &[Block], d: &mut [[f64; 4]]) -> Resul
 /// [`solve`] with the elimination's G blocks in `g` (resized as needed; kept by a caller
 /// that solves many systems of one size, e.g. a Newton iteration).
 pub fn solve_with(
+    a: &[Block],
+    b: &[Block],
+    c: &[Block],
+    d: &mut [[f64; 4]],
+    g: &mut Vec<Block>,
+) -> Result<(), usize> {
+    #[cfg(target_arch = "x86_64")]
+    {
+        if std::arch::is_x86_feature_detected!("avx2") {
+            // SAFETY: the CPU supports AVX2 (checked just above), the only requirement of a
+            // `#[target_feature(enable = "avx2")]` function. The code is the same safe Rust
+            // as the portable path; AVX2 only lets the compiler treat a block row (four
+            // f64) as one vector. Without FMA enabled, every product and sum is rounded as
+            // in the portable code, so the results are bit-for-bit the same.
+            return unsafe { solve_with_avx2(a, b, c, d, g) };
+        }
+    }
+    solve_with_portable(a, b, c, d, g)
+}
+
+/// [`solve_with_portable`] compiled for AVX2.
+#[cfg(target_arch = "x86_64")]
+#[target_feature(enable = "avx2")]
+fn solve_with_avx2(
+    a: &[Block],
+    b: &[Block],
+    c: &[Block],
+    d: &mut [[f64; 4]],
+    g: &mut Vec<Block>,
+) -> Result<(), usize> {
+    solve_with_portable(a, b, c, d, g)
+}
+
+#[inline(always)]
+fn solve_with_portable(
     a: &[Block],
     b: &[Block],
     c: &[Block],

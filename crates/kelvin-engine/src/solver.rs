@@ -80,7 +80,7 @@ pub fn zone_state(
         .map_err(|source| PhysicsError::Eos { zone, source })?;
     let kap = phys
         .opacity
-        .kappa(comp, st.ln_rho.val, ln_t)
+        .kappa_without_fraction(comp, st.ln_rho.val, ln_t)
         .map_err(|source| PhysicsError::Opacity { zone, source })?;
     let z = ZoneState {
         ln_rho: st.ln_rho.val,

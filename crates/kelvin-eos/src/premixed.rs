@@ -266,7 +266,9 @@ impl Premixed {
         if !(gx >= 0.0 && gy >= 0.0) {
             return None;
         }
-        let (ci, cj) = (gx as usize, gy as usize);
+        // Through u32 (cheaper than the saturating f64 → usize): beyond u32::MAX it saturates,
+        // far outside the grid either way.
+        let (ci, cj) = (gx as u32 as usize, gy as u32 as usize);
         if ci >= self.cells_t || cj >= self.cells_p {
             return None;
         }

@@ -208,8 +208,10 @@ impl Tabulated {
         (built - deferred, deferred)
     }
 
-    /// The interpolated state, or `None` where the grid does not answer.
-    fn lookup(&self, ln_rho: f64, ln_t: f64) -> Option<KapState> {
+    /// The interpolated state, or `None` where the grid does not answer; `frac_lowt` is
+    /// interpolated only `with_fraction` (NaN otherwise).
+    #[inline(always)]
+    fn lookup(&self, ln_rho: f64, ln_t: f64, with_fraction: bool) -> Option<KapState> {
         let log10_t = ln_t / LN_10;
         let log10_r = ln_rho / LN_10 - 3.0 * log10_t + 18.0;
         let gv = (log10_t - LOG10_T_MIN) / STEP_LOG10_T;
@@ -217,7 +219,9 @@ impl Tabulated {
         if !(gv >= 0.0 && gu >= 0.0) {
             return None;
         }
-        let (ci, cj) = (gv as usize, gu as usize);
+        // Through u32 (cheaper than the saturating f64 → usize): beyond u32::MAX it saturates,
+        // far outside the grid either way.
+        let (ci, cj) = (gv as u32 as usize, gu as u32 as usize);
         if ci >= CELLS_T || cj >= CELLS_R {
             return None;
         }
@@ -235,7 +239,11 @@ impl Tabulated {
         }
         let (tx, ty) = (gv - ci as f64, gu - cj as f64);
         let (f, f_v, f_u) = tile.log10_kappa.eval_cell(i, j, tx, ty)?;
-        let frac = tile.frac_lowt.value_in_cell(i, j, tx, ty)?;
+        let frac = if with_fraction {
+            tile.frac_lowt.value_in_cell(i, j, tx, ty)?
+        } else {
+            f64::NAN
+        };
         Some(KapState {
             ln_kappa: f * LN_10,
             d_ln_kappa_d_ln_rho: f_u,
@@ -254,7 +262,22 @@ impl Opacity for Tabulated {
 
     fn kappa(&self, comp: &Composition, ln_rho: f64, ln_t: f64) -> Result<KapState, KapError> {
         if *comp == self.comp {
-            if let Some(k) = self.lookup(ln_rho, ln_t) {
+            if let Some(k) = self.lookup(ln_rho, ln_t, true) {
+                return Ok(k);
+            }
+        }
+        self.inner.kappa(comp, ln_rho, ln_t)
+    }
+
+    /// Without the interpolation of `frac_lowt` (≈ 10 % of a lookup).
+    fn kappa_without_fraction(
+        &self,
+        comp: &Composition,
+        ln_rho: f64,
+        ln_t: f64,
+    ) -> Result<KapState, KapError> {
+        if *comp == self.comp {
+            if let Some(k) = self.lookup(ln_rho, ln_t, false) {
                 return Ok(k);
             }
         }

@@ -67,6 +67,12 @@ fn re_tabulated_opacity_agrees_with_the_direct_combination() {
         );
         let (Ok(d), Ok(t)) = (d, t) else { continue };
         both += 1;
+        // The structure equations' call: the same κ and partials, without frac_lowt.
+        let w = tab.kappa_without_fraction(&comp(), ln_rho, ln_t).unwrap();
+        assert_eq!(
+            (w.ln_kappa, w.d_ln_kappa_d_ln_rho, w.d_ln_kappa_d_ln_t),
+            (t.ln_kappa, t.d_ln_kappa_d_ln_rho, t.d_ln_kappa_d_ln_t)
+        );
         let df = (d.ln_kappa - t.ln_kappa).abs() / LN_10;
         if df > worst_f {
             worst_f = df;

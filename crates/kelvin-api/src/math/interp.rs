@@ -117,11 +117,13 @@ impl Axis {
         if !(x >= self.pts[0] && x <= self.pts[n - 1]) {
             return None;
         }
+        // x ≥ pts[0] here: the cell indices below are converted through u32, cheaper than the
+        // saturating f64 → usize (an axis has far fewer than 2³² points).
         let i = match (&self.uniform, &self.hint) {
-            (Some((x0, inv_h)), _) => (((x - x0) * inv_h) as usize).min(n - 2),
+            (Some((x0, inv_h)), _) => (((x - x0) * inv_h) as u32 as usize).min(n - 2),
             (None, Some((inv_w, table))) => {
                 // The last i ≤ n − 2 with pts[i] ≤ x (as a binary search finds it).
-                let b = ((x - self.pts[0]) * inv_w) as usize;
+                let b = ((x - self.pts[0]) * inv_w) as u32 as usize;
                 let mut i = table.get(b).map_or(0, |&c| c as usize);
                 while i > 0 && self.pts[i] > x {
                     i -= 1;

@@ -434,7 +434,7 @@ impl Guillot10 {
             });
         }
         let k = kap
-            .kappa(comp, ln_rho, ln_t)
+            .kappa_without_fraction(comp, ln_rho, ln_t)
             .map_err(|source| AtmError::Opacity {
                 ln_rho,
                 ln_t,
