@@ -729,6 +729,45 @@ impl JointTable {
     }
 }
 
+/// The joint interpolant of `H_TAB_I.A` and `HE_TAB_I.A`, laid out ahead of time by
+/// [`JointTable::build`] and `MultiGrid::to_bytes` ([`joint_grid_bytes`]) and read in place:
+/// a process neither parses those two tables nor forms their node slopes (≈ 70 M
+/// instructions and 5 MB of heap a start), and reads only the node data of the tiles it
+/// forms. The test `embedded_joint_grid_is_the_one_built_from_the_text_tables` checks it
+/// byte for byte against the text tables; regenerate it with
+/// `cargo run --release -p kelvin-eos --example write_scvh_joint_grid`.
+const JOINT_GRID: &[u8] = include_bytes!("../data/scvh95/joint_grid.bin");
+
+/// File name of [`JOINT_GRID`] (for messages).
+const JOINT_GRID_NAME: &str = "joint_grid.bin";
+
+impl JointTable {
+    fn embedded() -> Result<Self, EosError> {
+        let grid = MultiGrid::from_bytes(JOINT_GRID).map_err(|e| EosError::Table {
+            table: JOINT_GRID_NAME.to_string(),
+            line: 0,
+            reason: format!("embedded layout does not match this build: {e}"),
+        })?;
+        Ok(Self { grid })
+    }
+}
+
+/// The bytes of the joint H/He interpolant built from the embedded text tables (the
+/// content of `data/scvh95/joint_grid.bin`, which the library reads at start-up). For the
+/// generator example and the test that checks the embedded copy.
+#[doc(hidden)]
+pub fn joint_grid_bytes() -> Result<Vec<u8>, EosError> {
+    let t = JointTable::build(
+        &parse_table(H_I_NAME, FILES[0].1)?,
+        &parse_table(HE_NAME, FILES[1].1)?,
+    )?;
+    t.grid.to_bytes().ok_or_else(|| EosError::Table {
+        table: JOINT_GRID_NAME.to_string(),
+        line: 0,
+        reason: "the joint grid kept no node data".to_string(),
+    })
+}
+
 /// Read access to one species' fields inside a (single or joint) grid sample.
 #[derive(Clone, Copy)]
 struct View<'a, const NCH: usize, const NCHD: usize> {
@@ -1143,10 +1182,7 @@ impl Tables {
         // The files are compiled into the binary, so their SHA-256 is checked once, by the
         // test `embedded_tables_match_their_sha256sums`, not at every start (3 % of a
         // `kelvin evolve` process).
-        let h_he = JointTable::build(
-            &parse_table(H_I_NAME, FILES[0].1)?,
-            &parse_table(HE_NAME, FILES[1].1)?,
-        )?;
+        let h_he = JointTable::embedded()?;
         let coexistence = parse_rho_crit("RHO_CRIT", FILES[4].1)?;
         let s_offset_h = s_offset(&h_he, 0, ideal::hydrogen)?;
         let s_offset_he = s_offset(&h_he, 1, ideal::helium)?;
@@ -1649,5 +1685,20 @@ mod tests {
     fn embedded_tables_match_their_sha256sums() {
         assert!(verify_checksums(SHA256SUMS, &FILES).is_ok());
         assert!(FILES.len() >= 5);
+    }
+
+    /// The joint interpolant read at start-up is, byte for byte, the one the text tables
+    /// give: node values, slopes, cross-derivatives and coverage.
+    #[test]
+    fn embedded_joint_grid_is_the_one_built_from_the_text_tables() {
+        let built = joint_grid_bytes().unwrap();
+        assert!(
+            built == JOINT_GRID,
+            "data/scvh95/{JOINT_GRID_NAME} is stale ({} bytes, built {}): regenerate it with \
+             `cargo run --release -p kelvin-eos --example write_scvh_joint_grid`",
+            JOINT_GRID.len(),
+            built.len()
+        );
+        assert!(JointTable::embedded().is_ok());
     }
 }

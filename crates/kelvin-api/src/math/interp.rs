@@ -159,26 +159,35 @@ pub fn node_slopes(x: &[f64], f: &[f64]) -> Vec<f64> {
 /// `out[k · stride]`: a row or column of a table stored `[i * ny + j]`, in place.
 fn node_slopes_strided(x: &[f64], f: &[f64], stride: usize, out: &mut [f64]) {
     let n = x.len();
-    let at = |k: usize| f[k * stride];
+    if n == 0 {
+        return;
+    }
+    // A window (f[i−1], f[i], f[i+1]) slides along: each sample is read once; a missing
+    // neighbour (beyond an end, or NaN) is NaN.
+    let (mut f_left, mut f_here) = (f64::NAN, f[0]);
     for i in 0..n {
-        let fi = at(i);
-        out[i * stride] = if fi.is_nan() {
+        let f_right = if i + 1 < n {
+            f[(i + 1) * stride]
+        } else {
+            f64::NAN
+        };
+        out[i * stride] = if f_here.is_nan() {
             f64::NAN
         } else {
-            let left = (i > 0 && !at(i - 1).is_nan()).then(|| i - 1);
-            let right = (i + 1 < n && !at(i + 1).is_nan()).then_some(i + 1);
-            match (left, right) {
-                (Some(l), Some(r)) => {
-                    let h0 = x[i] - x[l];
-                    let h1 = x[r] - x[i];
-                    (h0 * h0 * at(r) - h1 * h1 * at(l) + (h1 * h1 - h0 * h0) * fi)
+            match (!f_left.is_nan(), !f_right.is_nan()) {
+                (true, true) => {
+                    let h0 = x[i] - x[i - 1];
+                    let h1 = x[i + 1] - x[i];
+                    (h0 * h0 * f_right - h1 * h1 * f_left + (h1 * h1 - h0 * h0) * f_here)
                         / (h0 * h1 * (h0 + h1))
                 }
-                (Some(l), None) => (fi - at(l)) / (x[i] - x[l]),
-                (None, Some(r)) => (at(r) - fi) / (x[r] - x[i]),
-                (None, None) => f64::NAN,
+                (true, false) => (f_here - f_left) / (x[i] - x[i - 1]),
+                (false, true) => (f_right - f_here) / (x[i + 1] - x[i]),
+                (false, false) => f64::NAN,
             }
         };
+        f_left = f_here;
+        f_here = f_right;
     }
 }
 

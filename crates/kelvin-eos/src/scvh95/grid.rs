@@ -72,9 +72,59 @@ pub(crate) struct MultiGrid<const NCH: usize, const NCHD: usize> {
     /// the tile's first use (lazy grids) or at build time.
     tiles: Vec<OnceLock<Box<[Chunk]>>>,
     /// Hermite node data `[f, ∂f/∂x, ∂f/∂y, ∂²f/∂x∂y]` per field and node (n = i·ny + j),
-    /// kept while tiles remain to be formed; empty for grids formed at build time.
-    nodes: Vec<Vec<[f64; 4]>>,
+    /// kept while tiles remain to be formed; none for grids formed at build time.
+    nodes: NodeData,
 }
+
+/// The Hermite node data of a [`MultiGrid`].
+#[derive(Debug, Clone)]
+enum NodeData {
+    /// None kept (every tile formed).
+    Dropped,
+    /// Formed at build time: `[field][node]`.
+    Owned(Vec<Vec<[f64; 4]>>),
+    /// Laid out ahead of time ([`MultiGrid::to_bytes`]) and read in place: little-endian
+    /// f64, field-major, four per node; only the pages of the tiles formed are read.
+    Embedded {
+        bytes: &'static [u8],
+        fields: usize,
+        nodes: usize,
+    },
+}
+
+impl NodeData {
+    fn fields(&self) -> usize {
+        match self {
+            Self::Dropped => 0,
+            Self::Owned(v) => v.len(),
+            Self::Embedded { fields, .. } => *fields,
+        }
+    }
+
+    /// `[f, ∂f/∂x, ∂f/∂y, ∂²f/∂x∂y]` of `field` at node `n` (NaN if not kept).
+    #[inline]
+    fn get(&self, field: usize, n: usize) -> [f64; 4] {
+        match self {
+            Self::Dropped => [f64::NAN; 4],
+            Self::Owned(v) => v[field][n],
+            Self::Embedded { bytes, nodes, .. } => {
+                let at = 32 * (field * nodes + n);
+                let mut d = [f64::NAN; 4];
+                if let Some(raw) = bytes.get(at..at + 32) {
+                    for (v, b) in d.iter_mut().zip(raw.chunks_exact(8)) {
+                        let mut le = [0u8; 8];
+                        le.copy_from_slice(b);
+                        *v = f64::from_le_bytes(le);
+                    }
+                }
+                d
+            }
+        }
+    }
+}
+
+/// Leading bytes of [`MultiGrid::to_bytes`]' layout, with its version.
+const BYTES_MAGIC: &[u8; 8] = b"KLVMGRD1";
 
 /// How [`MultiGrid::build`] forms the power-form coefficients.
 #[derive(Debug, Clone)]
@@ -225,11 +275,7 @@ impl<const NCH: usize, const NCHD: usize> MultiGrid<NCH, NCHD> {
         let (wi, wj) = options.window.clone().unwrap_or((0..cells_x, 0..cells_y));
         // A grid formed at build time is one tile.
         let tile_shift = options.lazy_tile_shift.unwrap_or(usize::BITS - 1);
-        let tiles_x = (cells_x.saturating_sub(1) >> tile_shift) + 1;
-        let tiles_y = (cells_y.saturating_sub(1) >> tile_shift) + 1;
         let mut cell_ok = vec![0u8; cells_x * cells_y];
-        let mut cell_block = vec![u32::MAX; cells_x * cells_y];
-        let mut tile_chunks = vec![0usize; tiles_x * tiles_y];
         for i in 0..cells_x {
             for j in 0..cells_y {
                 if !(wi.contains(&i) && wj.contains(&j)) {
@@ -239,8 +285,44 @@ impl<const NCH: usize, const NCHD: usize> MultiGrid<NCH, NCHD> {
                     | node_bad[i * ny + j + 1]
                     | node_bad[(i + 1) * ny + j]
                     | node_bad[(i + 1) * ny + j + 1];
+                cell_ok[i * cells_y + j] = used & !bad;
+            }
+        }
+        let mut grid = Self::from_parts(ax, ay, cell_ok, tile_shift, NodeData::Owned(nodes))?;
+        if options.lazy_tile_shift.is_none() {
+            for t in 0..grid.tiles.len() {
+                let block = grid.form_tile(t);
+                // The lock is fresh: it cannot already hold a value.
+                let _ = grid.tiles[t].set(block);
+            }
+            grid.nodes = NodeData::Dropped;
+        }
+        Ok(grid)
+    }
+
+    /// The grid with its cells' coverage, tiles not yet formed: each covered cell's place
+    /// in its tile's block (cells in row-major order within a tile).
+    fn from_parts(
+        ax: Axis,
+        ay: Axis,
+        cell_ok: Vec<u8>,
+        tile_shift: u32,
+        nodes: NodeData,
+    ) -> Result<Self, InterpError> {
+        let (cells_x, cells_y) = (ax.len() - 1, ay.len() - 1);
+        if cell_ok.len() != cells_x * cells_y {
+            return Err(InterpError::Shape {
+                expected: cells_x * cells_y,
+                got: cell_ok.len(),
+            });
+        }
+        let tiles_x = (cells_x.saturating_sub(1) >> tile_shift) + 1;
+        let tiles_y = (cells_y.saturating_sub(1) >> tile_shift) + 1;
+        let mut cell_block = vec![u32::MAX; cells_x * cells_y];
+        let mut tile_chunks = vec![0usize; tiles_x * tiles_y];
+        for i in 0..cells_x {
+            for j in 0..cells_y {
                 let cell = i * cells_y + j;
-                cell_ok[cell] = used & !bad;
                 if cell_ok[cell] == 0 {
                     continue;
                 }
@@ -253,7 +335,7 @@ impl<const NCH: usize, const NCHD: usize> MultiGrid<NCH, NCHD> {
                 tile_chunks[t] += NCH;
             }
         }
-        let mut grid = Self {
+        Ok(Self {
             ax,
             ay,
             cell_ok,
@@ -262,16 +344,104 @@ impl<const NCH: usize, const NCHD: usize> MultiGrid<NCH, NCHD> {
             tiles_y,
             tiles: (0..tiles_x * tiles_y).map(|_| OnceLock::new()).collect(),
             nodes,
+        })
+    }
+
+    /// The grid laid out as bytes, to be embedded and read back by [`Self::from_bytes`]
+    /// (a lazy grid only: one formed at build time keeps no node data). Layout, all
+    /// little-endian: the magic `KLVMGRD1`; u64 nx, ny, number of fields, `NCH`, tile
+    /// shift; the x and y axes (f64); the cells' coverage masks (u8, (nx−1)(ny−1), padded
+    /// with zeros to a multiple of 8); the node data (f64, per field, per node
+    /// f, ∂f/∂x, ∂f/∂y, ∂²f/∂x∂y).
+    pub(crate) fn to_bytes(&self) -> Option<Vec<u8>> {
+        let NodeData::Owned(nodes) = &self.nodes else {
+            return None;
         };
-        if options.lazy_tile_shift.is_none() {
-            for t in 0..grid.tiles.len() {
-                let block = grid.form_tile(t);
-                // The lock is fresh: it cannot already hold a value.
-                let _ = grid.tiles[t].set(block);
-            }
-            grid.nodes = Vec::new();
+        let mut out = Vec::new();
+        out.extend_from_slice(BYTES_MAGIC);
+        for v in [
+            self.ax.len(),
+            self.ay.len(),
+            nodes.len(),
+            NCH,
+            self.tile_shift as usize,
+        ] {
+            out.extend_from_slice(&(v as u64).to_le_bytes());
         }
-        Ok(grid)
+        for &p in self.ax.points().iter().chain(self.ay.points()) {
+            out.extend_from_slice(&p.to_le_bytes());
+        }
+        out.extend_from_slice(&self.cell_ok);
+        out.resize(out.len().next_multiple_of(8), 0);
+        for field in nodes {
+            for d in field {
+                for v in d {
+                    out.extend_from_slice(&v.to_le_bytes());
+                }
+            }
+        }
+        Some(out)
+    }
+
+    /// The grid of [`Self::to_bytes`], its node data read in place from `bytes` as tiles
+    /// are formed. Errors if the layout does not match (another version, other sizes).
+    pub(crate) fn from_bytes(bytes: &'static [u8]) -> Result<Self, InterpError> {
+        let short = |need: usize| InterpError::Shape {
+            expected: need,
+            got: bytes.len(),
+        };
+        if bytes.get(..8) != Some(&BYTES_MAGIC[..]) {
+            return Err(short(8));
+        }
+        let word = |k: usize| -> Result<usize, InterpError> {
+            let at = 8 + 8 * k;
+            let raw = bytes.get(at..at + 8).ok_or(short(at + 8))?;
+            let mut le = [0u8; 8];
+            le.copy_from_slice(raw);
+            usize::try_from(u64::from_le_bytes(le)).map_err(|_| short(at + 8))
+        };
+        let (nx, ny, nf, nch, shift) = (word(0)?, word(1)?, word(2)?, word(3)?, word(4)?);
+        if nch != NCH || nf > Self::K || nx < 2 || ny < 2 || shift >= usize::BITS as usize {
+            return Err(InterpError::Shape {
+                expected: NCH,
+                got: nch,
+            });
+        }
+        let f64_at = |at: usize| -> Result<f64, InterpError> {
+            let raw = bytes.get(at..at + 8).ok_or(short(at + 8))?;
+            let mut le = [0u8; 8];
+            le.copy_from_slice(raw);
+            Ok(f64::from_le_bytes(le))
+        };
+        let axes_at = 8 + 8 * 5;
+        let x = (0..nx)
+            .map(|k| f64_at(axes_at + 8 * k))
+            .collect::<Result<Vec<_>, _>>()?;
+        let y = (0..ny)
+            .map(|k| f64_at(axes_at + 8 * (nx + k)))
+            .collect::<Result<Vec<_>, _>>()?;
+        let cells_at = axes_at + 8 * (nx + ny);
+        let cells = (nx - 1) * (ny - 1);
+        let cell_ok = bytes
+            .get(cells_at..cells_at + cells)
+            .ok_or(short(cells_at + cells))?
+            .to_vec();
+        let nodes_at = (cells_at + cells).next_multiple_of(8);
+        let need = nodes_at + 32 * nf * nx * ny;
+        if bytes.len() != need {
+            return Err(short(need));
+        }
+        Self::from_parts(
+            Axis::new(x)?,
+            Axis::new(y)?,
+            cell_ok,
+            shift as u32,
+            NodeData::Embedded {
+                bytes: &bytes[nodes_at..],
+                fields: nf,
+                nodes: nx * ny,
+            },
+        )
     }
 
     /// The power-form coefficients of the covered cells of tile `t`, in the order of
@@ -310,8 +480,9 @@ impl<const NCH: usize, const NCHD: usize> MultiGrid<NCH, NCHD> {
                 debug_assert_eq!(base, self.cell_block[cell] as usize);
                 coef.resize(base + NCH, [[0.0; LANES]; 16]);
                 let block = &mut coef[base..];
-                for (fi, nd) in self.nodes.iter().enumerate() {
-                    let a = bicubic_power_coefficients(&corners.map(|n| nd[n]), hx, hy);
+                for fi in 0..self.nodes.fields() {
+                    let a =
+                        bicubic_power_coefficients(&corners.map(|n| self.nodes.get(fi, n)), hx, hy);
                     for (k, &v) in a.iter().enumerate() {
                         block[fi / LANES][k][fi % LANES] = v;
                     }
