@@ -96,15 +96,25 @@ pub struct MeshFunction {
     pub q0: f64,
     /// Slope of the mass-uniform part.
     pub k: f64,
+    /// y(1), the mesh function at the centre (formed once: every zone of a remesh needs it).
+    y_max: f64,
 }
 
 impl MeshFunction {
     /// The mesh function for surface scale q₀ and uniform weight w.
     pub fn new(q0: f64, w: f64) -> Self {
-        Self {
+        let mut f = Self {
             q0,
             k: w * (1.0 + 1.0 / q0).ln(),
-        }
+            y_max: f64::NAN,
+        };
+        f.y_max = f.y(1.0);
+        f
+    }
+
+    /// y(1): the value at the centre.
+    pub fn y_max(&self) -> f64 {
+        self.y_max
     }
 
     /// y(q).
@@ -134,7 +144,7 @@ impl MeshFunction {
 
     /// Face exterior-mass fractions q_0 = 0 … q_n = 1 of an n-zone ideal mesh.
     pub fn faces(&self, n: usize) -> Vec<f64> {
-        let y_max = self.y(1.0);
+        let y_max = self.y_max;
         let mut q = vec![0.0; n + 1];
         for j in 1..n {
             q[j] = self.q_of_y(y_max * j as f64 / n as f64, q[j - 1]);
@@ -145,7 +155,7 @@ impl MeshFunction {
 
     /// Ideal zone mass fraction at exterior mass fraction q for an n-zone mesh.
     pub fn ideal_dq(&self, q: f64, n: usize) -> f64 {
-        self.y(1.0) / n as f64 / self.dy_dq(q)
+        self.y_max / n as f64 / self.dy_dq(q)
     }
 }
 

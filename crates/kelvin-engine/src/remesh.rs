@@ -260,7 +260,7 @@ pub fn remesh(
     let mesh = ideal_mesh(model, ln_p_b.exp(), controls);
     let n_target = controls.num_zones;
     let m_env = model.m_env_g();
-    let dy = mesh.y(1.0) / n_target as f64;
+    let dy = mesh.y_max() / n_target as f64;
     let mut changed = 0;
 
     // Split pass (top down).

@@ -71,6 +71,9 @@ pub(crate) struct MultiGrid<const NCH: usize, const NCHD: usize> {
     /// Per tile: the chunks of its covered cells, `NCH` consecutive ones per cell, formed on
     /// the tile's first use (lazy grids) or at build time.
     tiles: Vec<OnceLock<Box<[Chunk]>>>,
+    /// A grid formed at build time: its one tile's chunks, held here so that an evaluation
+    /// reaches them through one pointer (empty for a lazy grid).
+    eager: Box<[Chunk]>,
     /// Hermite node data `[f, ∂f/∂x, ∂f/∂y, ∂²f/∂x∂y]` per field and node (n = i·ny + j),
     /// kept while tiles remain to be formed; none for grids formed at build time.
     nodes: NodeData,
@@ -290,11 +293,9 @@ impl<const NCH: usize, const NCHD: usize> MultiGrid<NCH, NCHD> {
         }
         let mut grid = Self::from_parts(ax, ay, cell_ok, tile_shift, NodeData::Owned(nodes))?;
         if options.lazy_tile_shift.is_none() {
-            for t in 0..grid.tiles.len() {
-                let block = grid.form_tile(t);
-                // The lock is fresh: it cannot already hold a value.
-                let _ = grid.tiles[t].set(block);
-            }
+            // One tile (the shift exceeds any cell index).
+            grid.eager = grid.form_tile(0);
+            grid.tiles = Vec::new();
             grid.nodes = NodeData::Dropped;
         }
         Ok(grid)
@@ -343,6 +344,7 @@ impl<const NCH: usize, const NCHD: usize> MultiGrid<NCH, NCHD> {
             tile_shift,
             tiles_y,
             tiles: (0..tiles_x * tiles_y).map(|_| OnceLock::new()).collect(),
+            eager: Box::new([]),
             nodes,
         })
     }
@@ -522,8 +524,12 @@ impl<const NCH: usize, const NCHD: usize> MultiGrid<NCH, NCHD> {
         if ok == 0 {
             return Some(0);
         }
-        let t = (i >> self.tile_shift) * self.tiles_y + (j >> self.tile_shift);
-        let coef = self.tiles.get(t)?.get_or_init(|| self.form_tile(t));
+        let coef: &[Chunk] = if self.eager.is_empty() {
+            let t = (i >> self.tile_shift) * self.tiles_y + (j >> self.tile_shift);
+            self.tiles.get(t)?.get_or_init(|| self.form_tile(t))
+        } else {
+            &self.eager
+        };
         let b = *self.cell_block.get(cell)? as usize;
         let chunks: &[Chunk; NCH] = coef.get(b..b + NCH)?.try_into().ok()?;
         let xs = self.ax.points();
@@ -799,6 +805,6 @@ mod tests {
             }
         }
         assert!(inside > 300, "{inside}");
-        assert!(lazy.tiles.len() > 1 && eager.tiles.len() == 1);
+        assert!(lazy.tiles.len() > 1 && eager.tiles.is_empty() && !eager.eager.is_empty());
     }
 }

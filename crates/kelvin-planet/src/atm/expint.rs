@@ -24,14 +24,19 @@ const MAX_TERMS: usize = 200;
 /// E₁(x) and E₂(x) together, x ≥ 0 (E₁(0) = +∞, E₂(0) = 1). Returns `None` for negative
 /// or NaN x, where the functions are not real/defined here.
 pub fn e1_e2(x: f64) -> Option<(f64, f64)> {
+    e1_e2_emx(x).map(|(e1, e2, _)| (e1, e2))
+}
+
+/// [`e1_e2`] and e^(−x), which it forms on the way (for callers that need it too).
+pub fn e1_e2_emx(x: f64) -> Option<(f64, f64, f64)> {
     if x.is_nan() || x < 0.0 {
         return None;
     }
     if x == 0.0 {
-        return Some((f64::INFINITY, 1.0));
+        return Some((f64::INFINITY, 1.0, 1.0));
     }
     if x.is_infinite() {
-        return Some((0.0, 0.0));
+        return Some((0.0, 0.0, 0.0));
     }
     let emx = (-x).exp();
     if x <= 1.0 {
@@ -47,7 +52,7 @@ pub fn e1_e2(x: f64) -> Option<(f64, f64)> {
             }
         }
         let e1 = -EULER_GAMMA - x.ln() - sum;
-        Some((e1, emx - x * e1))
+        Some((e1, emx - x * e1, emx))
     } else {
         // A&S 5.1.22 with n = 2, modified Lentz evaluation.
         let n = 2.0;
@@ -69,7 +74,7 @@ pub fn e1_e2(x: f64) -> Option<(f64, f64)> {
             }
         }
         let e2 = h * emx;
-        Some(((emx - e2) / x, e2))
+        Some(((emx - e2) / x, e2, emx))
     }
 }
 

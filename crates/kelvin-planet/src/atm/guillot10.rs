@@ -10,7 +10,7 @@
 //! with τ the thermal (infrared) optical depth, γ = κ_v / κ_th, T_int⁴ = L / (4πσR²) and
 //! T_eq the planet-averaged equilibrium temperature (full redistribution).
 
-use super::expint::e1_e2;
+use super::expint::e1_e2_emx;
 use super::AtmError;
 
 /// T(τ) and its logarithmic partials at one optical depth.
@@ -41,8 +41,7 @@ pub struct GuillotT {
 /// at small x; a'(x) = e^(−x)(3/2 − x/2); dE₂/dx = −E₁ (A&S eq. 5.1.26).
 fn bracket(tau: f64, gamma: f64) -> Option<(f64, f64, f64)> {
     let x = gamma * tau;
-    let (e1, e2) = e1_e2(x)?;
-    let emx = (-x).exp();
+    let (e1, e2, emx) = e1_e2_emx(x)?;
     let a = -(-x).exp_m1() + 0.5 * x * emx;
     let da_dx = emx * (1.5 - 0.5 * x);
     let w = 1.0 - 0.5 * tau * tau;
