@@ -29,7 +29,11 @@ pub struct Controls {
     pub remesh_merge_ratio: f64,
     /// Maximum Newton iterations per time step.
     pub newton_max_iterations: usize,
-    /// Maximum Newton iterations for a static (initial) model.
+    /// Maximum Newton iterations for a static (initial) model. 50: of the 35 000 static
+    /// solves of CR16's Tables 1–3 and population, the slowest that converged took 33
+    /// iterations and none took more; the 415 that did not converge ran to the cap (120
+    /// before, ~3 % of the population's time), and their entropies are then tried as "no
+    /// model", as before.
     pub static_max_iterations: usize,
     /// Newton convergence: largest scaled correction (Δ ln r, Δ ln P, Δ ln T, ΔL/L_scale).
     pub newton_tol_correction: f64,
@@ -125,7 +129,7 @@ impl Default for Controls {
             remesh_split_ratio: 2.5,
             remesh_merge_ratio: 0.3,
             newton_max_iterations: 40,
-            static_max_iterations: 120,
+            static_max_iterations: 50,
             newton_tol_correction: 1e-8,
             newton_tol_residual: 1e-8,
             newton_max_dln: 0.3,
