@@ -5,13 +5,16 @@
 //! Hermite: C¹), but all fields of one table (or of several tables on one grid) share a single
 //! cell lookup and one set of weights. One SCvH evaluation needs 13 fields per species.
 //!
-//! For speed the Hermite data are converted once, at build time, to the power form of the
-//! bicubic on each cell (16 coefficients per field and cell, stored fields-innermost in
-//! chunks of four), so an evaluation is a sweep of fused multiply-adds over one contiguous
-//! block, run with AVX2 + FMA where the CPU has them. This stores each node's data in the
-//! four cells around it (≈ 13 MB for the SCvH tables instead of ≈ 3 MB). The equality with
-//! `Grid2` (and the exact reproduction of Hermite data) is checked in unit tests below.
-//! Node slopes come from [`kelvin_api::math::node_slopes`].
+//! For speed the Hermite data are converted to the power form of the bicubic on each cell
+//! (16 coefficients per field and cell, stored fields-innermost in chunks of four), so an
+//! evaluation is a sweep of fused multiply-adds over one contiguous block, run with AVX2 + FMA
+//! where the CPU has them. This stores each node's data in the four cells around it (≈ 13 MB
+//! for the whole SCvH tables instead of ≈ 5 MB of node data), so a lazy grid forms them per
+//! tile of cells on the tile's first use ([`BuildOptions`]); its node data may also be laid out
+//! ahead of time and read in place ([`MultiGrid::to_bytes`], [`MultiGrid::from_bytes`]). The
+//! equality with `Grid2` (and the exact reproduction of Hermite data, tiles formed on first use
+//! or at build time) is checked in unit tests below. Node slopes come from
+//! [`kelvin_api::math::node_slopes`].
 
 use kelvin_api::math::{
     bicubic_power_coefficients, cross_derivative_from_slopes, slopes_along_x, slopes_along_y, Axis,
@@ -51,9 +54,10 @@ type Chunk = [[f64; LANES]; 16];
 ///
 /// Storage: per cell, the bicubic in power form on the unit cell,
 /// f(t_x, t_y) = Σ_{m,n=0..3} a_mn t_x^m t_y^n with t = (x − x_i)/h, its 16 coefficients
-/// formed once at build time from the Hermite node data (values, slopes, cross-derivatives)
-/// and laid out fields-innermost, so an evaluation is 16 (value) + 2 × 12 (gradient)
-/// fused multiply-adds per field over one contiguous block. The interpolant is exactly the
+/// formed from the Hermite node data (values, slopes, cross-derivatives) at build time or,
+/// for a lazy grid, with the rest of its tile on the tile's first use, and laid out
+/// fields-innermost, so an evaluation is 16 (value) + 2 × 12 (gradient) fused multiply-adds
+/// per field over one contiguous block. The interpolant is exactly the
 /// Hermite one of [`kelvin_api::math::Grid2`] (same node slopes), up to rounding.
 #[derive(Debug, Clone)]
 pub(crate) struct MultiGrid<const NCH: usize, const NCHD: usize> {
