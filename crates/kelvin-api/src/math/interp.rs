@@ -324,6 +324,19 @@ pub fn slopes_along_y(y: &[f64], vals: &[f64]) -> Vec<f64> {
     out
 }
 
+/// The Hermite data `[f, ∂f/∂x, ∂f/∂y, ∂²f/∂x∂y]` of one node. A node whose value exists but
+/// whose cross-derivative could not be formed (an isolated column) gets a zero
+/// cross-derivative rather than a hole.
+#[inline]
+pub fn hermite_node(f: f64, fx: f64, fy: f64, fxy: f64) -> [f64; 4] {
+    let c = if f.is_nan() || !fxy.is_nan() {
+        fxy
+    } else {
+        0.0
+    };
+    [f, fx, fy, c]
+}
+
 /// The cross-derivative ∂²f/∂x∂y at the nodes from node slopes `fx` = ∂f/∂x and `fy` = ∂f/∂y
 /// (layout `[i * ny + j]`): the mean of ∂(fx)/∂y and ∂(fy)/∂x by the three-point formula,
 /// either one where the other cannot be formed, NaN where neither can.
@@ -396,18 +409,8 @@ impl Grid2 {
         fxy: &[f64],
     ) -> Self {
         let (nx, ny) = (ax.len(), ay.len());
-        // A node whose value exists but whose cross-derivative could not be formed (an
-        // isolated column) gets a zero cross-derivative rather than a hole.
         let node = (0..nx * ny)
-            .map(|k| {
-                let v = values[k];
-                let c = if v.is_nan() || !fxy[k].is_nan() {
-                    fxy[k]
-                } else {
-                    0.0
-                };
-                [v, fx[k], fy[k], c]
-            })
+            .map(|k| hermite_node(values[k], fx[k], fy[k], fxy[k]))
             .collect::<Vec<[f64; 4]>>();
         let (xs, ys) = (ax.points(), ay.points());
         let mut coef = Vec::with_capacity((nx - 1) * (ny - 1));

@@ -3,6 +3,6 @@
 pub mod interp;
 
 pub use interp::{
-    bicubic_power_coefficients, cross_derivative_from_slopes, node_slopes, slopes_along_x,
-    slopes_along_y, Axis, Grid2, Hermite1, InterpError,
+    bicubic_power_coefficients, cross_derivative_from_slopes, hermite_node, node_slopes,
+    slopes_along_x, slopes_along_y, Axis, Grid2, Hermite1, InterpError,
 };

@@ -17,8 +17,8 @@
 //! [`kelvin_api::math::node_slopes`].
 
 use kelvin_api::math::{
-    bicubic_power_coefficients, cross_derivative_from_slopes, slopes_along_x, slopes_along_y, Axis,
-    InterpError,
+    bicubic_power_coefficients, cross_derivative_from_slopes, hermite_node, slopes_along_x,
+    slopes_along_y, Axis, InterpError,
 };
 use std::sync::OnceLock;
 
@@ -259,16 +259,7 @@ impl<const NCH: usize, const NCHD: usize> MultiGrid<NCH, NCHD> {
                 }
             };
             let node: Vec<[f64; 4]> = (0..nx * ny)
-                .map(|n| {
-                    let v = vals[n];
-                    // As Grid2: an existing node whose cross-derivative cannot be formed gets 0.
-                    let c = if v.is_nan() || !fxy[n].is_nan() {
-                        fxy[n]
-                    } else {
-                        0.0
-                    };
-                    [v, fx[n], fy[n], c]
-                })
+                .map(|n| hermite_node(vals[n], fx[n], fy[n], fxy[n]))
                 .collect();
             for (bad, d) in node_bad.iter_mut().zip(&node) {
                 if d.iter().any(|v| !v.is_finite()) {
