@@ -93,9 +93,9 @@ impl Model {
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct MeshFunction {
     /// q₀: exterior mass fraction below which zones stop shrinking.
-    pub q0: f64,
+    q0: f64,
     /// Slope of the mass-uniform part.
-    pub k: f64,
+    k: f64,
     /// y(1), the mesh function at the centre (formed once: every zone of a remesh needs it).
     y_max: f64,
 }
@@ -115,6 +115,11 @@ impl MeshFunction {
     /// y(1): the value at the centre.
     pub fn y_max(&self) -> f64 {
         self.y_max
+    }
+
+    /// q₀: the exterior mass fraction below which zones stop shrinking.
+    pub fn q0(&self) -> f64 {
+        self.q0
     }
 
     /// y(q).

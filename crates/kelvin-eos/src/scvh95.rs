@@ -743,11 +743,22 @@ const JOINT_GRID_NAME: &str = "joint_grid.bin";
 
 impl JointTable {
     fn embedded() -> Result<Self, EosError> {
-        let grid = MultiGrid::from_bytes(JOINT_GRID).map_err(|e| EosError::Table {
+        let err = |reason: String| EosError::Table {
             table: JOINT_GRID_NAME.to_string(),
             line: 0,
-            reason: format!("embedded layout does not match this build: {e}"),
-        })?;
+            reason,
+        };
+        let grid = MultiGrid::from_bytes(JOINT_GRID)
+            .map_err(|e| err(format!("embedded layout does not match this build: {e}")))?;
+        // The fields this module reads (26 and the table share), in the order of
+        // `JointTable::build`: a layout with another count is from another version.
+        if grid.fields() != NF2 + 1 {
+            return Err(err(format!(
+                "embedded layout has {} fields, this build reads {}",
+                grid.fields(),
+                NF2 + 1
+            )));
+        }
         Ok(Self { grid })
     }
 }
@@ -1699,6 +1710,30 @@ mod tests {
             JOINT_GRID.len(),
             built.len()
         );
-        assert!(JointTable::embedded().is_ok());
+        // Read back in place, it evaluates as the grid built from the text, also across
+        // tile seams (tiles of 8 × 8 cells: every 0.08 × 8 dex in log T).
+        let embedded = JointTable::embedded().unwrap();
+        let from_text = JointTable::build(
+            &parse_table(H_I_NAME, FILES[0].1).unwrap(),
+            &parse_table(HE_NAME, FILES[1].1).unwrap(),
+        )
+        .unwrap();
+        let (mut p, mut q) = (Sample::default(), Sample::default());
+        let mut covered = 0;
+        for i in 0..=300 {
+            for j in 0..=200 {
+                let (lt, lp) = (
+                    2.1 + 4.9 * f64::from(i) / 300.0,
+                    4.0 + 14.0 * f64::from(j) / 200.0,
+                );
+                let a = embedded.grid.eval(lt, lp, &mut p);
+                assert_eq!(a, from_text.grid.eval(lt, lp, &mut q), "at {lt} {lp}");
+                if a.is_some_and(|m| m == 3) {
+                    covered += 1;
+                    assert_eq!(format!("{p:?}"), format!("{q:?}"), "at {lt} {lp}");
+                }
+            }
+        }
+        assert!(covered > 30_000, "{covered}");
     }
 }

@@ -175,6 +175,10 @@ impl Tabulated {
                         (k.ln_kappa / LN_10 - g).abs() <= CELL_CHECK_TOL_DEX
                             && close(k_u, g_u)
                             && close(k_v, g_v)
+                            // A cell whose frac_lowt cannot be interpolated (a NaN node:
+                            // NaN everywhere in the cell) is deferred, so that `kappa` and
+                            // `kappa_without_fraction` serve the same cells.
+                            && frac_lowt.value_in_cell(i, j, 0.5, 0.5).is_some()
                     }
                     _ => false,
                 };

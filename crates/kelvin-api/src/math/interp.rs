@@ -147,11 +147,13 @@ impl Axis {
 }
 
 /// Node slopes of samples `f` on `x`: three-point formula inside, one-sided at edges and next
-/// to NaN neighbours; NaN where `f` itself is NaN or isolated. Shared by every table
-/// interpolant of kelvin, so they all use the same slopes.
+/// to NaN neighbours; NaN where `f` itself is NaN or isolated (all NaN if `f` and `x` differ
+/// in length). Shared by every table interpolant of kelvin, so they all use the same slopes.
 pub fn node_slopes(x: &[f64], f: &[f64]) -> Vec<f64> {
     let mut out = vec![f64::NAN; x.len()];
-    node_slopes_strided(x, f, 1, &mut out);
+    if f.len() == x.len() {
+        node_slopes_strided(x, f, 1, &mut out);
+    }
     out
 }
 
@@ -301,7 +303,8 @@ pub struct Grid2 {
     coef: Vec<[f64; 16]>,
 }
 
-/// Node slopes along x of `vals[i * ny + j]` (each column j by [`node_slopes`]).
+/// Node slopes along x of `vals[i * ny + j]` (each column j by [`node_slopes`]); all NaN if
+/// `vals` is not `x.len() · ny` long.
 pub fn slopes_along_x(x: &[f64], ny: usize, vals: &[f64]) -> Vec<f64> {
     let mut out = vec![f64::NAN; vals.len()];
     if ny > 0 && vals.len() == x.len() * ny {
@@ -312,9 +315,13 @@ pub fn slopes_along_x(x: &[f64], ny: usize, vals: &[f64]) -> Vec<f64> {
     out
 }
 
-/// Node slopes along y of `vals[i * ny + j]` (each row i by [`node_slopes`]).
+/// Node slopes along y of `vals[i * ny + j]` (each row i by [`node_slopes`]); all NaN if
+/// `vals` is not a whole number of rows of `y.len()`.
 pub fn slopes_along_y(y: &[f64], vals: &[f64]) -> Vec<f64> {
     let mut out = vec![f64::NAN; vals.len()];
+    if y.is_empty() || !vals.len().is_multiple_of(y.len()) {
+        return out;
+    }
     for (row, o) in vals
         .chunks_exact(y.len())
         .zip(out.chunks_exact_mut(y.len()))

@@ -79,7 +79,8 @@ pub(crate) struct MultiGrid<const NCH: usize, const NCHD: usize> {
     /// reaches them through one pointer (empty for a lazy grid).
     eager: Box<[Chunk]>,
     /// Hermite node data `[f, ∂f/∂x, ∂f/∂y, ∂²f/∂x∂y]` per field and node (n = i·ny + j),
-    /// kept while tiles remain to be formed; none for grids formed at build time.
+    /// kept by a lazy grid (its tiles are formed from them); none for a grid formed at build
+    /// time.
     nodes: NodeData,
 }
 
@@ -184,11 +185,7 @@ impl<const NCH: usize, const NCHD: usize> MultiGrid<NCH, NCHD> {
         Self::with_slopes(x, y, &spec, &vec![0; fields.len()])
     }
 
-    /// Builds from field values and, where known, their node slopes (∂/∂x, ∂/∂y): a field
-    /// with tabulated derivatives is then interpolated in the Hermite sense with those
-    /// derivatives; its cross-derivative is the average of ∂/∂y of the x-slopes and ∂/∂x of
-    /// the y-slopes by the three-point formula. `group[k]` (< 8) is the coverage group of
-    /// field k. Fewer than `4·NCH` fields may be given: the rest are zero padding.
+    /// [`Self::build`] with every cell formed at build time.
     #[cfg(test)]
     pub(crate) fn with_slopes(
         x: Vec<f64>,
@@ -208,8 +205,13 @@ impl<const NCH: usize, const NCHD: usize> MultiGrid<NCH, NCHD> {
         )
     }
 
-    /// As [`Self::with_slopes`], with the cells formed and when (see [`BuildOptions`]). The
-    /// interpolant on a formed cell does not depend on the options.
+    /// Builds from field values and, where known, their node slopes (∂/∂x, ∂/∂y): a field
+    /// with tabulated derivatives is then interpolated in the Hermite sense with those
+    /// derivatives; its cross-derivative is the average of ∂/∂y of the x-slopes and ∂/∂x of
+    /// the y-slopes by the three-point formula. `group[k]` (< 8) is the coverage group of
+    /// field k. Fewer than `4·NCH` fields may be given: the rest are zero padding. `options`
+    /// say which cells are formed and when ([`BuildOptions`]); the interpolant on a formed
+    /// cell does not depend on them.
     pub(crate) fn build(
         x: Vec<f64>,
         y: Vec<f64>,
@@ -273,6 +275,15 @@ impl<const NCH: usize, const NCHD: usize> MultiGrid<NCH, NCHD> {
         let (wi, wj) = options.window.clone().unwrap_or((0..cells_x, 0..cells_y));
         // A grid formed at build time is one tile.
         let tile_shift = options.lazy_tile_shift.unwrap_or(usize::BITS - 1);
+        if options
+            .lazy_tile_shift
+            .is_some_and(|k| k >= usize::BITS - 1)
+        {
+            return Err(InterpError::Shape {
+                expected: (usize::BITS - 2) as usize,
+                got: tile_shift as usize,
+            });
+        }
         let mut cell_ok = vec![0u8; cells_x * cells_y];
         for i in 0..cells_x {
             for j in 0..cells_y {
@@ -398,11 +409,34 @@ impl<const NCH: usize, const NCHD: usize> MultiGrid<NCH, NCHD> {
             usize::try_from(u64::from_le_bytes(le)).map_err(|_| short(at + 8))
         };
         let (nx, ny, nf, nch, shift) = (word(0)?, word(1)?, word(2)?, word(3)?, word(4)?);
-        if nch != NCH || nf > Self::K || nx < 2 || ny < 2 || shift >= usize::BITS as usize {
-            return Err(InterpError::Shape {
-                expected: NCH,
-                got: nch,
-            });
+        let mismatch = |expected: usize, got: usize| InterpError::Shape { expected, got };
+        if nch != NCH {
+            return Err(mismatch(NCH, nch));
+        }
+        if nf > Self::K {
+            return Err(mismatch(Self::K, nf));
+        }
+        if nx < 2 || ny < 2 {
+            return Err(mismatch(2, nx.min(ny)));
+        }
+        if shift >= (usize::BITS - 1) as usize {
+            return Err(mismatch((usize::BITS - 2) as usize, shift));
+        }
+        // The whole layout's size, checked before any of it is read.
+        let axes_at = 8 + 8 * 5;
+        let sizes = (|| {
+            let cells_at = axes_at + 8 * nx.checked_add(ny)?;
+            let cells = (nx - 1).checked_mul(ny - 1)?;
+            let nodes_at = cells_at.checked_add(cells)?.next_multiple_of(8);
+            let need =
+                nodes_at.checked_add(nf.checked_mul(nx)?.checked_mul(ny)?.checked_mul(32)?)?;
+            Some((cells_at, cells, nodes_at, need))
+        })();
+        let Some((cells_at, cells, nodes_at, need)) = sizes else {
+            return Err(short(usize::MAX));
+        };
+        if bytes.len() != need {
+            return Err(short(need));
         }
         let f64_at = |at: usize| -> Result<f64, InterpError> {
             let raw = bytes.get(at..at + 8).ok_or(short(at + 8))?;
@@ -410,24 +444,16 @@ impl<const NCH: usize, const NCHD: usize> MultiGrid<NCH, NCHD> {
             le.copy_from_slice(raw);
             Ok(f64::from_le_bytes(le))
         };
-        let axes_at = 8 + 8 * 5;
         let x = (0..nx)
             .map(|k| f64_at(axes_at + 8 * k))
             .collect::<Result<Vec<_>, _>>()?;
         let y = (0..ny)
             .map(|k| f64_at(axes_at + 8 * (nx + k)))
             .collect::<Result<Vec<_>, _>>()?;
-        let cells_at = axes_at + 8 * (nx + ny);
-        let cells = (nx - 1) * (ny - 1);
         let cell_ok = bytes
             .get(cells_at..cells_at + cells)
             .ok_or(short(cells_at + cells))?
             .to_vec();
-        let nodes_at = (cells_at + cells).next_multiple_of(8);
-        let need = nodes_at + 32 * nf * nx * ny;
-        if bytes.len() != need {
-            return Err(short(need));
-        }
         Self::from_parts(
             Axis::new(x)?,
             Axis::new(y)?,
@@ -439,6 +465,11 @@ impl<const NCH: usize, const NCHD: usize> MultiGrid<NCH, NCHD> {
                 nodes: nx * ny,
             },
         )
+    }
+
+    /// Number of fields whose node data are kept (0 for a grid formed at build time).
+    pub(crate) fn fields(&self) -> usize {
+        self.nodes.fields()
     }
 
     /// The power-form coefficients of the covered cells of tile `t`, in the order of
@@ -801,5 +832,79 @@ mod tests {
         }
         assert!(inside > 300, "{inside}");
         assert!(lazy.tiles.len() > 1 && eager.tiles.is_empty() && !eager.eager.is_empty());
+    }
+
+    /// A lazy grid laid out as bytes and read back in place evaluates bit for bit as the grid
+    /// it came from; a truncated or corrupted layout is an error, never a panic.
+    #[test]
+    fn a_grid_read_back_from_its_bytes_is_the_same_and_bad_bytes_are_errors() {
+        let x: Vec<f64> = (0..9)
+            .map(|i| 0.5 + 0.2 * i as f64 + 0.01 * (i * i) as f64)
+            .collect();
+        let y: Vec<f64> = (0..12).map(|j| -1.0 + 0.3 * j as f64).collect();
+        let fields: Vec<Vec<f64>> = (0..6)
+            .map(|k| {
+                x.iter()
+                    .flat_map(|&a| {
+                        y.iter().map(move |&b| {
+                            if k == 4 && a + b > 3.5 {
+                                f64::NAN
+                            } else {
+                                (a * (k as f64 + 0.5)).cos() * (0.3 * b).exp() - a * b
+                            }
+                        })
+                    })
+                    .collect()
+            })
+            .collect();
+        let spec: Vec<FieldSpec> = fields
+            .iter()
+            .map(|f| FieldSpec {
+                values: f,
+                slopes: None,
+            })
+            .collect();
+        let group = [0, 0, 0, 0, 1, 0];
+        let options = BuildOptions {
+            window: None,
+            lazy_tile_shift: Some(2),
+        };
+        let built =
+            MultiGrid::<2, 1>::build(x.clone(), y.clone(), &spec, &group, &options).unwrap();
+        let bytes: &'static [u8] = Box::leak(built.to_bytes().unwrap().into_boxed_slice());
+        let read = MultiGrid::<2, 1>::from_bytes(bytes).unwrap();
+        let (mut p, mut q) = (Sample::default(), Sample::default());
+        for a in (0..=50).map(|k| x[0] + (x[8] - x[0]) * k as f64 / 50.0) {
+            for b in (0..=50).map(|k| y[0] + (y[11] - y[0]) * k as f64 / 50.0) {
+                assert_eq!(built.eval(a, b, &mut p), read.eval(a, b, &mut q));
+                assert_eq!(format!("{p:?}"), format!("{q:?}"), "at {a} {b}");
+            }
+        }
+        // A grid formed at build time keeps no node data to lay out.
+        let eager = MultiGrid::<2, 1>::with_slopes(x, y, &spec, &group).unwrap();
+        assert!(eager.to_bytes().is_none());
+        // Every truncation, and a corrupted word of the header, is an error.
+        for len in (0..bytes.len()).step_by(97).chain([bytes.len() - 1]) {
+            assert!(
+                MultiGrid::<2, 1>::from_bytes(&bytes[..len]).is_err(),
+                "{len}"
+            );
+        }
+        for word in 0..5 {
+            for bad in [0u64, 1, 3, 64, u64::MAX / 2, u64::MAX] {
+                let mut b = bytes.to_vec();
+                b[8 + 8 * word..16 + 8 * word].copy_from_slice(&bad.to_le_bytes());
+                let b: &'static [u8] = Box::leak(b.into_boxed_slice());
+                let r = MultiGrid::<2, 1>::from_bytes(b);
+                // Word 4 (the tile shift) may take other valid values; the layout then still
+                // reads, with other tiles.
+                if word != 4 || bad >= 63 {
+                    assert!(r.is_err(), "word {word} = {bad}");
+                }
+            }
+        }
+        let mut b = bytes.to_vec();
+        b[0] ^= 1;
+        assert!(MultiGrid::<2, 1>::from_bytes(Box::leak(b.into_boxed_slice())).is_err());
     }
 }
