@@ -40,6 +40,20 @@ pub(crate) struct FieldSpec<'a> {
     pub slopes: Option<(&'a [f64], &'a [f64])>,
 }
 
+impl<'a> FieldSpec<'a> {
+    /// Specs of fields given by their values alone (node slopes by the three-point formula).
+    #[cfg(test)]
+    pub(crate) fn values_only(fields: &'a [Vec<f64>]) -> Vec<Self> {
+        fields
+            .iter()
+            .map(|f| FieldSpec {
+                values: f,
+                slopes: None,
+            })
+            .collect()
+    }
+}
+
 /// Fields are stored and evaluated in chunks of this many (one 256-bit vector of `f64`).
 pub(crate) const LANES: usize = 4;
 
@@ -175,13 +189,7 @@ impl<const NCH: usize, const NCHD: usize> MultiGrid<NCH, NCHD> {
     /// group; fields beyond `fields.len()` (padding) are zero.
     #[cfg(test)]
     pub(crate) fn new(x: Vec<f64>, y: Vec<f64>, fields: &[Vec<f64>]) -> Result<Self, InterpError> {
-        let spec: Vec<FieldSpec> = fields
-            .iter()
-            .map(|f| FieldSpec {
-                values: f,
-                slopes: None,
-            })
-            .collect();
+        let spec = FieldSpec::values_only(fields);
         Self::with_slopes(x, y, &spec, &vec![0; fields.len()])
     }
 
@@ -791,13 +799,7 @@ mod tests {
                     .collect()
             })
             .collect();
-        let spec: Vec<FieldSpec> = fields
-            .iter()
-            .map(|f| FieldSpec {
-                values: f,
-                slopes: None,
-            })
-            .collect();
+        let spec = FieldSpec::values_only(&fields);
         let group = [0, 0, 0, 1, 0];
         let eager = MultiGrid::<2, 1>::with_slopes(x.clone(), y.clone(), &spec, &group).unwrap();
         let options = |window, lazy_tile_shift| BuildOptions {
@@ -857,13 +859,7 @@ mod tests {
                     .collect()
             })
             .collect();
-        let spec: Vec<FieldSpec> = fields
-            .iter()
-            .map(|f| FieldSpec {
-                values: f,
-                slopes: None,
-            })
-            .collect();
+        let spec = FieldSpec::values_only(&fields);
         let group = [0, 0, 0, 0, 1, 0];
         let options = BuildOptions {
             window: None,
