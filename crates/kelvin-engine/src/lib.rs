@@ -9,8 +9,7 @@
 //! `kelvin-planet`, or by the stand-ins in [`testing`]).
 //!
 //! Entry points: [`evolve`] (one planet), [`evolve_with_checkpoints`] and [`resume`] (the
-//! same with exact restarts from a [`Checkpoint`]) and [`sweep`] (a grid, counting stop
-//! reasons).
+//! same with exact restarts from a [`Checkpoint`]).
 #![deny(missing_docs)]
 // Index loops mirror the zone/face equations (k−1, k, k+1) and read clearer than zips;
 // negated comparisons are deliberate: they are also true for NaN.
@@ -34,7 +33,6 @@ pub mod physics;
 pub mod planet;
 pub mod remesh;
 pub mod solver;
-pub mod sweep;
 pub mod testing;
 
 pub use checkpoint::{Checkpoint, CHECKPOINT_FORMAT_VERSION};
@@ -50,4 +48,3 @@ pub use physics::{
     OuterBoundary, Physics,
 };
 pub use planet::{cr16_s_max_kb, CoreKind, InitialState, PlanetSpec};
-pub use sweep::{sweep, SweepGrid, SweepReport};
