@@ -10,6 +10,7 @@ pub mod docs;
 pub mod eos;
 pub mod math;
 pub mod opacity;
+pub mod suggest;
 
 pub use composition::{Composition, CompositionError};
 pub use eos::{Dpt, Eos, EosError, EosState};

@@ -1,7 +1,7 @@
 //! `kelvin eos`: every equation-of-state quantity at one point.
 
 use clap::Args;
-use kelvin::config::EosConfig;
+use kelvin::config::{parse_choice, EosConfig};
 use kelvin::eos::s_kb_per_baryon;
 use kelvin::physics::{build_eos, composition};
 use std::f64::consts::LN_10;
@@ -40,10 +40,10 @@ pub struct EosArgs {
 /// Runs `kelvin eos`.
 pub fn run(a: &EosArgs) -> Result<(), Box<dyn std::error::Error>> {
     let cfg = EosConfig {
-        id: a.eos.clone(),
+        id: parse_choice("eos", "id", &a.eos)?,
         y: a.y,
         z: a.z,
-        metals: a.metals.clone(),
+        metals: parse_choice("eos", "metals", &a.metals)?,
         data_dir: a.data_dir.clone(),
         // One point: the direct mixture (a table would only add its interpolation error).
         premixed: false,

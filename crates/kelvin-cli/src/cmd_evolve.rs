@@ -2,12 +2,11 @@
 
 use clap::{Args, ValueEnum};
 use indicatif::{ProgressBar, ProgressStyle};
-use kelvin::config::{Config, CoreChoice};
+use kelvin::config::{parse_choice, Config};
 use kelvin::physics::{validate, SharedTables};
 use kelvin::run::{evolve_to_dir, resume_to_dir, RunOutput};
 use std::io::IsTerminal;
 use std::path::PathBuf;
-use std::str::FromStr;
 
 /// On or off.
 #[derive(Debug, Clone, Copy, ValueEnum)]
@@ -101,7 +100,7 @@ pub fn config_from(a: &EvolveArgs) -> Result<Config, Box<dyn std::error::Error>>
         p.a_au = None;
     }
     if let Some(c) = &a.core {
-        p.core = CoreChoice::from_str(c)?;
+        p.core = parse_choice("planet", "core", c)?;
     }
     if let Some(t) = a.age_gyr {
         cfg.run.age_gyr = t;

@@ -22,6 +22,60 @@ pub use premixed::{Premixed, PremixedGrid};
 pub use scvh95::{MetalTreatment, PptTreatment, Scvh95, Scvh95Options};
 
 use kelvin_api::constants::{K_BOLTZMANN_CGS, M_U_CGS};
+use serde::{Deserialize, Serialize};
+
+/// The equation of state a run configuration names (`eos.id`).
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Deserialize, Default)]
+#[serde(rename_all = "lowercase")]
+pub enum EosId {
+    /// [`Scvh95`], embedded (CR16 §2).
+    #[default]
+    Scvh95,
+    /// [`cms19::Cms19`] from the CMS19 pure-H and pure-He tables ([`cms19::Cms19Table::Ivl`]).
+    Cms19,
+    /// [`cms19::Cms19`] from the CD21 mixture tables ([`cms19::Cms19Table::Cd21`]).
+    Cd21,
+}
+
+impl EosId {
+    /// Config name.
+    pub fn name(self) -> &'static str {
+        match self {
+            Self::Scvh95 => "scvh95",
+            Self::Cms19 => "cms19",
+            Self::Cd21 => "cd21",
+        }
+    }
+}
+
+/// How metals enter the SCvH EOS, as a run configuration names it (`eos.metals`).
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Deserialize, Default)]
+#[serde(rename_all = "snake_case")]
+pub enum Metals {
+    /// [`MetalTreatment::AsHelium`] (MESA r7623).
+    #[default]
+    AsHelium,
+    /// [`MetalTreatment::water_like`]: a third additive-volume component.
+    AdditiveVolume,
+}
+
+impl Metals {
+    /// Config name.
+    pub fn name(self) -> &'static str {
+        match self {
+            Self::AsHelium => "as_helium",
+            Self::AdditiveVolume => "additive_volume",
+        }
+    }
+
+    /// The treatment [`Scvh95`] applies.
+    pub fn treatment(self) -> MetalTreatment {
+        match self {
+            Self::AsHelium => MetalTreatment::AsHelium,
+            Self::AdditiveVolume => MetalTreatment::water_like(),
+        }
+    }
+}
 
 /// Specific entropy in k_B per baryon from erg g⁻¹ K⁻¹: s m_u / k_B (a baryon counted as one
 /// atomic mass unit, as MESA's `s / (N_A k_B)`).

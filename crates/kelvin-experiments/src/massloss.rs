@@ -793,7 +793,7 @@ pub fn reproduce_kepler36(
         ),
     ];
     let mut v = c_cfg.clone();
-    v.host.xuv_scaling = "bolometric".into();
+    v.host.xuv_scaling = kelvin::planet::XuvScaling::WithBolometric;
     specs.push((
         "c_xuv_bolometric",
         "c with host.xuv_scaling = bolometric (×2.91)",
@@ -809,7 +809,7 @@ pub fn reproduce_kepler36(
         v,
     ));
     let mut v = c_cfg.clone();
-    v.escape.regime = "energy_limited".into();
+    v.escape.regime = kelvin::planet::EscapeMode::EnergyLimited;
     specs.push(("c_energy_limited", "c energy-limited throughout", 'c', v));
     let mut runs: Vec<K36Run> = super::par_map(&specs, jobs, progress, |(n, w, p, cfg)| K36Run {
         name: (*n).into(),

@@ -324,10 +324,8 @@ pub fn reproduce_valley(
     );
     let mut hist_series = Vec::new();
     let mut scatter = Vec::new();
-    for (i, (name, model)) in [
-        ("photoevaporation", "cr16"),
-        ("core_powered", "core_powered"),
-    ]
+    use kelvin::planet::EscapeComponent as C;
+    for (i, (name, model)) in [("photoevaporation", C::Cr16), ("core_powered", C::CorePowered)]
     .into_iter()
     .enumerate()
     {
@@ -365,7 +363,8 @@ pub fn reproduce_valley(
             (FULTON17_GAP_REARTH.0..=FULTON17_GAP_REARTH.1).contains(&v.location_rearth.0);
         let _ = writeln!(
             summary,
-            "\n[{name}] escape.model = {model}: {} planets in {wall:.1} s on {jobs} threads; numerical failures {failed}; {} with a final radius",
+            "\n[{name}] escape.model = {}: {} planets in {wall:.1} s on {jobs} threads; numerical failures {failed}; {} with a final radius",
+            model.name(),
             members.len(),
             pts.len()
         );

@@ -239,13 +239,12 @@ pub const DEFAULT_AGE_ERR_FRACTION: f64 = 0.3;
 /// Parses a `--core` value: `rocky`, `icerock`, `icerock5050`, or `any` (rocky and icerock,
 /// marginalised with equal prior weight).
 pub fn parse_cores(s: &str) -> Result<Vec<CoreChoice>, InferError> {
-    use std::str::FromStr;
     if s == "any" {
         return Ok(vec![CoreChoice::Rocky, CoreChoice::Icerock]);
     }
     s.split(',')
         .map(|c| {
-            CoreChoice::from_str(c.trim()).map_err(|_| InferError::Invalid {
+            kelvin::config::parse_choice("planet", "core", c.trim()).map_err(|_| InferError::Invalid {
                 what: "--core",
                 value: c.to_string(),
                 reason: "expected rocky, icerock, icerock5050, any, or a comma-separated list"

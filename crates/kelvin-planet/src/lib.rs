@@ -21,7 +21,7 @@ pub use atm::{
     ThermalOpacity,
 };
 pub use escape::{
-    EfficiencyLaw, EscapeComponent, EscapeError, EscapeFormula, EscapeInput, EscapeMode,
+    EfficiencyLaw, EscapeComponent, EscapeError, EscapeModel, EscapeModelError, EscapeFormula, EscapeInput, EscapeMode,
     EscapeParams, EscapeRate, EscapeRegime, EscapeSuite, MurrayClay09, SuiteInput, SuiteParams,
     SuiteRate, SuiteRegime,
 };
@@ -29,7 +29,7 @@ pub use heavy_core::{
     CoreError, CoreKind, CoreRadiusRelation, HeavyCore, HeavyCoreParams, RadiogenicParams,
 };
 pub use host::{
-    Host, HostError, HostParams, LuminosityHistory, Orbit, OrbitState, SunUnit, XuvLaw, XuvScaling,
+    Host, HostError, HostParams, LuminosityHistory, LuminosityModel, Orbit, OrbitState, SunUnit, XuvHistory, XuvLaw, XuvScaling,
 };
 
 use thiserror::Error;

@@ -4,6 +4,11 @@
 
 use crate::suggest::nearest;
 use kelvin_api::docs::{Documented, FieldDoc};
+use kelvin_eos::{EosId, Metals};
+use kelvin_planet::{
+    CoreRadiusRelation, EfficiencyLaw, EscapeFormula, EscapeMode, EscapeModel, LuminosityModel,
+    SunUnit, ThermalOpacity, XuvHistory, XuvScaling,
+};
 use serde::{Deserialize, Serialize};
 use std::path::{Path, PathBuf};
 use thiserror::Error;
@@ -132,11 +137,9 @@ pub struct PlanetConfig {
     /// Core luminosity on: L_core = −c_v M_core dT/dt + L_radio (CR16 eq. 4). False sets
     /// L_core = 0 (no radiogenic heat, no heat capacity), as CR16 Table 1 (§3.1).
     pub core_luminosity: bool,
-    /// Core mass–radius relation: "cr16_fits" (CR16's Rogers et al. 2011 power laws, FMB07
-    /// for the 50/50 core), "rogers_v40_10pa" (the v40 table at P_ext = 10 Pa, rocky only),
-    /// "lineage_v40" (v40 for rocky cores, cr16_fits otherwise), "cr16_power_laws" (1.27 M^0.27
-    /// also for the 50/50 core) or "fmb07_eq7" (ice-bearing cores only).
-    pub core_radius: String,
+    /// Core mass–radius relation (default `lineage_v40`: the v40 table for rocky cores,
+    /// CR16's fits otherwise).
+    pub core_radius: CoreRadiusRelation,
 }
 
 impl Default for PlanetConfig {
@@ -151,7 +154,7 @@ impl Default for PlanetConfig {
             initial_luminosity_erg_s: None,
             initial_radius_rearth: None,
             core_luminosity: true,
-            core_radius: "lineage_v40".into(),
+            core_radius: CoreRadiusRelation::LineageV40,
         }
     }
 }
@@ -169,21 +172,21 @@ pub enum CoreChoice {
     Icerock5050,
 }
 
-impl std::str::FromStr for CoreChoice {
-    type Err = ConfigError;
-    fn from_str(s: &str) -> Result<Self, Self::Err> {
-        match s {
-            "rocky" => Ok(Self::Rocky),
-            "icerock" => Ok(Self::Icerock),
-            "icerock5050" => Ok(Self::Icerock5050),
-            other => Err(ConfigError::Invalid {
-                section: "planet",
-                key: "core",
-                value: other.to_string(),
-                reason: "expected one of rocky, icerock, icerock5050".into(),
-            }),
-        }
-    }
+/// The value of a choice key (`T` one of the config's enums) from its name, as a flag gives
+/// it: the one conversion of a name outside a TOML file, with serde's list of valid names.
+pub fn parse_choice<T: serde::de::DeserializeOwned>(
+    section: &'static str,
+    key: &'static str,
+    name: &str,
+) -> Result<T, ConfigError> {
+    use serde::de::{value::Error, value::StrDeserializer, IntoDeserializer};
+    let de: StrDeserializer<'_, Error> = name.into_deserializer();
+    T::deserialize(de).map_err(|e| ConfigError::Invalid {
+        section,
+        key,
+        value: name.to_string(),
+        reason: e.to_string(),
+    })
 }
 
 impl Documented for PlanetConfig {
@@ -246,14 +249,14 @@ impl Documented for PlanetConfig {
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
 #[serde(default, deny_unknown_fields)]
 pub struct EosConfig {
-    /// EOS id: "scvh95" (embedded) or "cms19" (tables from `data_dir`).
-    pub id: String,
+    /// The equation of state.
+    pub id: EosId,
     /// Helium mass fraction Y of the envelope.
     pub y: f64,
     /// Metal mass fraction Z of the envelope.
     pub z: f64,
-    /// How metals enter the SCvH EOS: "as_helium" (MESA r7623) or another option of kelvin-eos.
-    pub metals: String,
+    /// How metals enter the SCvH EOS.
+    pub metals: Metals,
     /// Directory holding large optional tables (CMS19); `KELVIN_DATA` when unset.
     #[serde(skip_serializing_if = "Option::is_none")]
     pub data_dir: Option<PathBuf>,
@@ -265,10 +268,10 @@ pub struct EosConfig {
 impl Default for EosConfig {
     fn default() -> Self {
         Self {
-            id: "scvh95".into(),
+            id: EosId::Scvh95,
             y: 0.25,
             z: 0.03,
-            metals: "as_helium".into(),
+            metals: Metals::AsHelium,
             data_dir: None,
             premixed: true,
         }
@@ -319,17 +322,17 @@ pub struct HostConfig {
     pub luminosity_lsun: f64,
     /// Stellar mass [M☉] (tidal factor, Hill radius).
     pub mass_msun: f64,
-    /// How the XUV law is scaled to this host: `bolometric` (∝ L_bol/L☉) or `solar`
-    /// (the Sun-like XUV history CR16 §2.3 assume, whatever L_bol is).
-    pub xuv_scaling: String,
-    /// What L☉ (of `luminosity_lsun`) and F⊕ (of `planet.flux_fearth`) mean: "iau2015" or
-    /// "sun5800k" (the 5800 K Sun of the CR16 code lineage).
-    pub flux_unit: String,
+    /// How the XUV law is scaled to this host (default `solar`: the Sun-like XUV history
+    /// CR16 §2.3 assume, whatever L_bol is).
+    pub xuv_scaling: XuvScaling,
+    /// What L☉ (of `luminosity_lsun`) and F⊕ (of `planet.flux_fearth`) mean (default
+    /// `sun5800k`, the 5800 K Sun of the CR16 code lineage).
+    pub flux_unit: SunUnit,
     /// (B−V)₀ colour of the host (the row of Jackson et al. 2012 Table 2 for `escape.xuv =
     /// "jackson12"`).
     pub b_minus_v: f64,
-    /// Bolometric luminosity history: "constant" (`luminosity_lsun`) or "bhac15".
-    pub luminosity_model: String,
+    /// Bolometric luminosity history.
+    pub luminosity_model: LuminosityModel,
     /// Stellar age when the planet's age is 0 [Myr] (`luminosity_model = "bhac15"`).
     pub stellar_age_at_start_myr: f64,
 }
@@ -339,10 +342,10 @@ impl Default for HostConfig {
         Self {
             luminosity_lsun: 1.0,
             mass_msun: 1.0,
-            xuv_scaling: "solar".into(),
-            flux_unit: "sun5800k".into(),
+            xuv_scaling: XuvScaling::Solar,
+            flux_unit: SunUnit::Sun5800K,
             b_minus_v: 0.65,
-            luminosity_model: "constant".into(),
+            luminosity_model: LuminosityModel::Constant,
             stellar_age_at_start_myr: 1.0,
         }
     }
@@ -461,8 +464,8 @@ pub struct AtmConfig {
     pub kappa_v_cm2_g: f64,
     /// Bond albedo.
     pub bond_albedo: f64,
-    /// Thermal opacity of the atmosphere: "tables" or "rogers_seager10".
-    pub thermal_opacity: String,
+    /// Thermal opacity of the boundary and the atmosphere above it.
+    pub thermal_opacity: ThermalOpacity,
 }
 
 /// The run defaults of the boundary are the CR16 lineage's evolve-phase atmosphere and
@@ -480,7 +483,7 @@ impl Default for AtmConfig {
             tau_boundary: p.tau_boundary,
             kappa_v_cm2_g: DEFAULT_KAPPA_V_CM2_G,
             bond_albedo: DEFAULT_BOND_ALBEDO,
-            thermal_opacity: kelvin_planet::ThermalOpacity::RogersSeager10.name().into(),
+            thermal_opacity: ThermalOpacity::RogersSeager10,
         }
     }
 }
@@ -570,20 +573,19 @@ impl Documented for KapConfig {
 pub struct EscapeConfig {
     /// Heating efficiency ε of the energy-limited rate.
     pub efficiency: f64,
-    /// Which rate is imposed: "lesser", "energy_limited" or "recombination_limited".
-    pub regime: String,
-    /// XUV history: "ribas05", "ribas05_unsaturated" or "cr16_lineage".
-    pub xuv: String,
+    /// Which rate is imposed.
+    pub regime: EscapeMode,
+    /// XUV history.
+    pub xuv: XuvHistory,
     /// Impose the rr-limited rate only where MC09 eq. 20 is valid (sonic point above R_EUV,
     /// λ = GM/(c_s² R_EUV) > 2); elsewhere energy-limited. False: CR16 §2.3 literally.
     pub rr_requires_sonic_point_above_base: bool,
-    /// Escape formula: "cr16" (CR16 eqs. 1-3) or "lineage_energy_limited".
-    pub formula: String,
-    /// Escape model(s), joined by "+" (the largest rate is imposed): "cr16",
-    /// "kubyshkina18", "core_powered".
-    pub model: String,
-    /// Efficiency of the CR16 energy-limited rate: "constant" (`efficiency`) or "owen_wu17".
-    pub efficiency_law: String,
+    /// Escape formula.
+    pub formula: EscapeFormula,
+    /// Escape model(s), joined by "+" in TOML (the largest rate is imposed).
+    pub model: EscapeModel,
+    /// Efficiency of the CR16 energy-limited rate.
+    pub efficiency_law: EfficiencyLaw,
     /// Mean molecular weight [m_H] of the gas below a core-powered or boil-off wind.
     pub core_powered_mu: f64,
     /// Boil-off (Owen & Wu 2016) opens the track at the mass-loss start.
@@ -596,12 +598,12 @@ impl Default for EscapeConfig {
     fn default() -> Self {
         Self {
             efficiency: 0.1,
-            regime: "lesser".into(),
-            xuv: "ribas05".into(),
+            regime: EscapeMode::Lesser,
+            xuv: XuvHistory::Ribas05,
             rr_requires_sonic_point_above_base: true,
-            formula: "cr16".into(),
-            model: "cr16".into(),
-            efficiency_law: "constant".into(),
+            formula: EscapeFormula::Cr16,
+            model: EscapeModel::default(),
+            efficiency_law: EfficiencyLaw::Constant,
             core_powered_mu: 2.35,
             boil_off: false,
             boil_off_end_myr: 20.0,
@@ -1035,11 +1037,11 @@ mod tests {
         assert_eq!(c.preset.as_deref(), Some("cr16_lineage"));
         assert_eq!(c.atm.bond_albedo, 0.3);
         assert_eq!(c.atm.kappa_v_cm2_g, 1.0 / 300.0);
-        assert_eq!(c.atm.thermal_opacity, "rogers_seager10");
-        assert_eq!(c.host.flux_unit, "sun5800k");
-        assert_eq!(c.planet.core_radius, "lineage_v40");
-        assert_eq!(c.escape.xuv, "ribas05_unsaturated");
-        assert_eq!(c.escape.formula, "lineage_energy_limited");
+        assert_eq!(c.atm.thermal_opacity, ThermalOpacity::RogersSeager10);
+        assert_eq!(c.host.flux_unit, SunUnit::Sun5800K);
+        assert_eq!(c.planet.core_radius, CoreRadiusRelation::LineageV40);
+        assert_eq!(c.escape.xuv, XuvHistory::Ribas05Unsaturated);
+        assert_eq!(c.escape.formula, EscapeFormula::LineageEnergyLimited);
         assert_eq!(c.escape.efficiency, EscapeConfig::default().efficiency);
         // --preset on its own, and over a file without one.
         let d = Config::from_preset("cr16_lineage").unwrap();
@@ -1051,8 +1053,8 @@ mod tests {
         )
         .unwrap();
         assert_eq!(
-            (e.atm.bond_albedo, e.host.flux_unit.as_str()),
-            (0.2, "sun5800k")
+            (e.atm.bond_albedo, e.host.flux_unit),
+            (0.2, SunUnit::Sun5800K)
         );
         // Without a preset nothing changes.
         assert_eq!(Config::from_toml_str("", "t").unwrap(), Config::default());

@@ -3,7 +3,7 @@
 use crate::config::{Config, ConfigError, CoreChoice, EosConfig};
 use kelvin_api::{Composition, Eos};
 use kelvin_eos::cms19::{Cms19, Cms19Table};
-use kelvin_eos::{MetalTreatment, Scvh95, Scvh95Options};
+use kelvin_eos::{EosId, Scvh95, Scvh95Options};
 use std::sync::Arc;
 use thiserror::Error;
 
@@ -35,44 +35,21 @@ pub fn composition(cfg: &EosConfig) -> Result<Composition, PhysicsError> {
 
 /// The EOS named by an `[eos]` section.
 pub fn build_eos(cfg: &EosConfig) -> Result<Arc<dyn Eos>, PhysicsError> {
-    let metals = match cfg.metals.as_str() {
-        "as_helium" => MetalTreatment::AsHelium,
-        "additive_volume" => MetalTreatment::water_like(),
-        other => {
-            return Err(ConfigError::Invalid {
-                section: "eos",
-                key: "metals",
-                value: other.into(),
-                reason: "expected as_helium or additive_volume".into(),
-            }
-            .into())
+    let table = match cfg.id {
+        EosId::Scvh95 => {
+            return Ok(Arc::new(Scvh95::with_options(Scvh95Options {
+                metals: cfg.metals.treatment(),
+                ..Scvh95Options::default()
+            })?))
         }
+        EosId::Cms19 => Cms19Table::Ivl,
+        EosId::Cd21 => Cms19Table::Cd21,
     };
-    match cfg.id.as_str() {
-        "scvh95" => Ok(Arc::new(Scvh95::with_options(Scvh95Options {
-            metals,
-            ..Scvh95Options::default()
-        })?)),
-        "cms19" | "cd21" => {
-            let table = if cfg.id == "cms19" {
-                Cms19Table::Ivl
-            } else {
-                Cms19Table::Cd21
-            };
-            let eos = match &cfg.data_dir {
-                Some(dir) => Cms19::from_dir(dir, table)?,
-                None => Cms19::from_env(table)?,
-            };
-            Ok(Arc::new(eos))
-        }
-        other => Err(ConfigError::Invalid {
-            section: "eos",
-            key: "id",
-            value: other.into(),
-            reason: "expected scvh95, cms19 or cd21".into(),
-        }
-        .into()),
-    }
+    let eos = match &cfg.data_dir {
+        Some(dir) => Cms19::from_dir(dir, table)?,
+        None => Cms19::from_env(table)?,
+    };
+    Ok(Arc::new(eos))
 }
 
 /// Microphysics tables shared by every run of a process (parsed once).
@@ -278,9 +255,6 @@ pub fn validate(cfg: &Config) -> Result<(), ConfigError> {
             "must lie in (0, 1]",
         ));
     }
-    escape_mode(&e.regime)?;
-    escape_components(&e.model)?;
-    efficiency_law(&e.efficiency_law)?;
     if !(e.core_powered_mu.is_finite() && e.core_powered_mu > 0.0) {
         return Err(invalid(
             "escape",
@@ -297,19 +271,15 @@ pub fn validate(cfg: &Config) -> Result<(), ConfigError> {
             "must be a non-negative age in Myr",
         ));
     }
-    xuv_law(&e.xuv, cfg.host.b_minus_v)?;
-    escape_formula(&e.formula)?;
-    xuv_scaling(&cfg.host.xuv_scaling)?;
+    xuv_law(cfg)?;
     luminosity_history(cfg)?;
-    sun_unit(&cfg.host.flux_unit)?;
-    thermal_opacity(&a.thermal_opacity)?;
-    let relation = core_radius(&p.core_radius)?;
+    let relation = p.core_radius;
     let kind = core_kind(p.core);
     if !relation.covers(kind) {
         return Err(ConfigError::Invalid {
             section: "planet",
             key: "core_radius",
-            value: p.core_radius.clone(),
+            value: relation.name().into(),
             reason: format!(
                 "{} has no {} core (planet.core = {:?}); lineage_v40 and cr16_fits cover every core",
                 relation.name(),
@@ -324,7 +294,8 @@ pub fn validate(cfg: &Config) -> Result<(), ConfigError> {
 /// Core radius [R⊕] of a core of `core_mass_mearth` [M⊕] with the configuration's
 /// `planet.core` and `planet.core_radius` (what a run of this configuration uses).
 pub fn core_radius_rearth(cfg: &Config, core_mass_mearth: f64) -> Result<f64, BuildError> {
-    core_radius(&cfg.planet.core_radius)?
+    cfg.planet
+        .core_radius
         .radius_rearth(core_kind(cfg.planet.core), core_mass_mearth)
         .map_err(|e| BuildError::Planet(e.to_string()))
 }
@@ -336,109 +307,6 @@ fn core_kind(core: CoreChoice) -> kelvin_planet::CoreKind {
         CoreChoice::Rocky => CoreKind::Rocky,
         CoreChoice::Icerock => CoreKind::IceRock,
         CoreChoice::Icerock5050 => CoreKind::IceRock5050,
-    }
-}
-
-fn sun_unit(s: &str) -> Result<kelvin_planet::SunUnit, ConfigError> {
-    use kelvin_planet::SunUnit;
-    match s {
-        "iau2015" => Ok(SunUnit::Iau2015),
-        "sun5800k" => Ok(SunUnit::Sun5800K),
-        other => Err(ConfigError::Invalid {
-            section: "host",
-            key: "flux_unit",
-            value: other.into(),
-            reason: "expected iau2015 or sun5800k".into(),
-        }),
-    }
-}
-
-fn thermal_opacity(s: &str) -> Result<kelvin_planet::ThermalOpacity, ConfigError> {
-    use kelvin_planet::ThermalOpacity;
-    match s {
-        "tables" => Ok(ThermalOpacity::Tables),
-        "rogers_seager10" => Ok(ThermalOpacity::RogersSeager10),
-        other => Err(ConfigError::Invalid {
-            section: "atm",
-            key: "thermal_opacity",
-            value: other.into(),
-            reason: "expected tables or rogers_seager10".into(),
-        }),
-    }
-}
-
-fn core_radius(s: &str) -> Result<kelvin_planet::CoreRadiusRelation, ConfigError> {
-    use kelvin_planet::CoreRadiusRelation;
-    CoreRadiusRelation::from_name(s).ok_or_else(|| ConfigError::Invalid {
-        section: "planet",
-        key: "core_radius",
-        value: s.into(),
-        reason: format!(
-            "expected one of {}",
-            CoreRadiusRelation::ALL.map(|r| r.name()).join(", ")
-        ),
-    })
-}
-
-fn escape_formula(s: &str) -> Result<kelvin_planet::EscapeFormula, ConfigError> {
-    use kelvin_planet::EscapeFormula;
-    match s {
-        "cr16" => Ok(EscapeFormula::Cr16),
-        "lineage_energy_limited" => Ok(EscapeFormula::LineageEnergyLimited),
-        other => Err(ConfigError::Invalid {
-            section: "escape",
-            key: "formula",
-            value: other.into(),
-            reason: "expected cr16 or lineage_energy_limited".into(),
-        }),
-    }
-}
-
-/// The escape models of `escape.model` ("cr16", "kubyshkina18", "core_powered", joined by
-/// "+"); an unknown or repeated name is a typed error naming the nearest valid one.
-fn escape_components(s: &str) -> Result<Vec<kelvin_planet::EscapeComponent>, ConfigError> {
-    use kelvin_planet::EscapeComponent;
-    let names = || EscapeComponent::ALL.map(|c| c.name());
-    let mut out = Vec::new();
-    for part in s.split('+').map(str::trim) {
-        let Some(c) = EscapeComponent::from_name(part) else {
-            let hint = crate::suggest::nearest(part, names())
-                .map(|n| format!(" (did you mean `{n}`?)"))
-                .unwrap_or_default();
-            return Err(ConfigError::Invalid {
-                section: "escape",
-                key: "model",
-                value: s.into(),
-                reason: format!(
-                    "unknown escape model `{part}`{hint}; expected one or more of {} joined by '+'",
-                    names().join(", ")
-                ),
-            });
-        };
-        if out.contains(&c) {
-            return Err(ConfigError::Invalid {
-                section: "escape",
-                key: "model",
-                value: s.into(),
-                reason: format!("escape model `{part}` is named twice"),
-            });
-        }
-        out.push(c);
-    }
-    Ok(out)
-}
-
-fn efficiency_law(s: &str) -> Result<kelvin_planet::EfficiencyLaw, ConfigError> {
-    use kelvin_planet::EfficiencyLaw;
-    match s {
-        "constant" => Ok(EfficiencyLaw::Constant),
-        "owen_wu17" => Ok(EfficiencyLaw::OwenWu17),
-        other => Err(ConfigError::Invalid {
-            section: "escape",
-            key: "efficiency_law",
-            value: other.into(),
-            reason: "expected constant or owen_wu17".into(),
-        }),
     }
 }
 
@@ -490,28 +358,14 @@ impl kelvin_engine::MassLoss for SuiteEscape {
     }
 }
 
-fn escape_mode(s: &str) -> Result<kelvin_planet::EscapeMode, ConfigError> {
-    match s {
-        "lesser" => Ok(kelvin_planet::EscapeMode::Lesser),
-        "energy_limited" => Ok(kelvin_planet::EscapeMode::EnergyLimited),
-        "recombination_limited" => Ok(kelvin_planet::EscapeMode::RecombinationLimited),
-        other => Err(ConfigError::Invalid {
-            section: "escape",
-            key: "regime",
-            value: other.into(),
-            reason: "expected lesser, energy_limited or recombination_limited".into(),
-        }),
-    }
-}
-
 fn luminosity_history(cfg: &Config) -> Result<kelvin_planet::host::LuminosityHistory, ConfigError> {
-    use kelvin_planet::host::LuminosityHistory;
+    use kelvin_planet::{host::LuminosityHistory, LuminosityModel};
     let h = &cfg.host;
-    match h.luminosity_model.as_str() {
-        "constant" => Ok(LuminosityHistory::Constant {
+    match h.luminosity_model {
+        LuminosityModel::Constant => Ok(LuminosityHistory::Constant {
             l_bol_lsun: h.luminosity_lsun,
         }),
-        "bhac15" => {
+        LuminosityModel::Bhac15 => {
             // The embedded BHAC15 tracks (kelvin_planet::host::bhac15): 0.1, 0.15 and 0.2 to 1.4
             // M_sun every 0.1; the nearest within 1 %, else linear in log M between the two bracketing.
             use kelvin_planet::host::bhac15;
@@ -567,64 +421,23 @@ fn luminosity_history(cfg: &Config) -> Result<kelvin_planet::host::LuminosityHis
                 stellar_age_at_start_myr: h.stellar_age_at_start_myr,
             })
         }
-        other => Err(ConfigError::Invalid {
-            section: "host",
-            key: "luminosity_model",
-            value: other.into(),
-            reason: "expected constant or bhac15".into(),
-        }),
     }
 }
 
-fn xuv_scaling(s: &str) -> Result<kelvin_planet::host::XuvScaling, ConfigError> {
-    use kelvin_planet::host::XuvScaling;
-    match s {
-        "bolometric" => Ok(XuvScaling::WithBolometric),
-        "solar" => Ok(XuvScaling::Solar),
-        other => Err(ConfigError::Invalid {
-            section: "host",
-            key: "xuv_scaling",
-            value: other.into(),
-            reason: "expected bolometric or solar".into(),
-        }),
+/// The XUV law of `escape.xuv`; `jackson12` needs `host.b_minus_v` within its table.
+fn xuv_law(cfg: &Config) -> Result<kelvin_planet::XuvLaw, ConfigError> {
+    let b_minus_v = cfg.host.b_minus_v;
+    if cfg.escape.xuv == kelvin_planet::XuvHistory::Jackson12
+        && !(b_minus_v.is_finite() && (0.29..=1.41).contains(&b_minus_v))
+    {
+        return Err(invalid(
+            "host",
+            "b_minus_v",
+            b_minus_v,
+            "escape.xuv = jackson12 covers (B-V)_0 = 0.29-1.41 (Jackson et al. 2012 Table 2)",
+        ));
     }
-}
-
-fn xuv_law(s: &str, b_minus_v: f64) -> Result<kelvin_planet::host::XuvLaw, ConfigError> {
-    use kelvin_planet::host::{Rotator, XuvLaw};
-    match s {
-        "jackson12" => {
-            if !(b_minus_v.is_finite() && (0.29..=1.41).contains(&b_minus_v)) {
-                return Err(invalid(
-                    "host",
-                    "b_minus_v",
-                    b_minus_v,
-                    "escape.xuv = jackson12 covers (B-V)_0 = 0.29-1.41 (Jackson et al. 2012 Table 2)",
-                ));
-            }
-            Ok(XuvLaw::Jackson12 { b_minus_v })
-        }
-        "sanz_forcada11" => Ok(XuvLaw::SanzForcada11),
-        "tu15_slow" => Ok(XuvLaw::Tu15 { rotator: Rotator::Slow }),
-        "tu15_medium" => Ok(XuvLaw::Tu15 { rotator: Rotator::Medium }),
-        "tu15_fast" => Ok(XuvLaw::Tu15 { rotator: Rotator::Fast }),
-        "ribas05" => Ok(kelvin_planet::host::XuvLaw::default()),
-        "ribas05_unsaturated" => Ok(kelvin_planet::host::XuvLaw::ribas05_unsaturated()),
-        // The lineage law has no saturation; it is held at its 10 Myr value before 10 Myr
-        // (the default start of mass loss, CR16 §2.3), so that F_XUV is defined at age 0
-        // and the imposed rates are those of the unsaturated law.
-        "cr16_lineage" => Ok(kelvin_planet::host::XuvLaw::Cr16Lineage {
-            log10_l_euv_1gyr_erg_s: 29.12,
-            slope: 1.24,
-            t_sat_gyr: Some(0.01),
-        }),
-        other => Err(ConfigError::Invalid {
-            section: "escape",
-            key: "xuv",
-            value: other.into(),
-            reason: "expected ribas05, ribas05_unsaturated, cr16_lineage, jackson12, sanz_forcada11, tu15_slow, tu15_medium or tu15_fast".into(),
-        }),
-    }
+    Ok(cfg.escape.xuv.law(b_minus_v))
 }
 
 /// The engine's planet description for a validated configuration.
@@ -654,11 +467,9 @@ pub fn planet_spec(cfg: &Config, comp: Composition) -> kelvin_engine::PlanetSpec
         },
         a_au: p.a_au,
         // The engine counts fluxes in IAU F⊕; host.flux_unit = sun5800k has its own F⊕.
-        flux_fearth: p.flux_fearth.map(|f| match sun_unit(&cfg.host.flux_unit) {
-            Ok(u) if u != kelvin_planet::SunUnit::Iau2015 => {
-                f * u.f_earth_erg_cm2_s() / kelvin_api::constants::F_EARTH_CGS
-            }
-            _ => f,
+        flux_fearth: p.flux_fearth.map(|f| match cfg.host.flux_unit {
+            kelvin_planet::SunUnit::Iau2015 => f,
+            u => f * u.f_earth_erg_cm2_s() / kelvin_api::constants::F_EARTH_CGS,
         }),
         bond_albedo: cfg.atm.bond_albedo,
         composition: comp,
@@ -678,7 +489,7 @@ pub fn build_run(cfg: &Config, tables: &SharedTables) -> Result<RunSetup, BuildE
     let atm = kp::Guillot10::new(kp::Guillot10Params {
         tau_boundary: cfg.atm.tau_boundary,
         kappa_v_cm2_g: cfg.atm.kappa_v_cm2_g,
-        thermal_opacity: thermal_opacity(&cfg.atm.thermal_opacity)?,
+        thermal_opacity: cfg.atm.thermal_opacity,
         ..kelvin_engine::adapters::atmosphere_params(cfg.atm.bond_albedo)
     })
     .map_err(|e| BuildError::Planet(e.to_string()))?;
@@ -689,7 +500,7 @@ pub fn build_run(cfg: &Config, tables: &SharedTables) -> Result<RunSetup, BuildE
             // CR16 eq. 4's L_radio, or none with `planet.core_luminosity = false` (Table 1).
             radiogenic_heating: cfg.planet.core_luminosity,
             thermal_inertia: cfg.planet.core_luminosity,
-            radius_relation: core_radius(&cfg.planet.core_radius)?,
+            radius_relation: cfg.planet.core_radius,
             ..kp::HeavyCoreParams::default()
         },
         resolved.m_core_g,
@@ -698,20 +509,20 @@ pub fn build_run(cfg: &Config, tables: &SharedTables) -> Result<RunSetup, BuildE
     let host = kp::Host::new(kp::HostParams {
         mass_msun: cfg.host.mass_msun,
         luminosity: luminosity_history(cfg)?,
-        xuv: xuv_law(&cfg.escape.xuv, cfg.host.b_minus_v)?,
-        xuv_scaling: xuv_scaling(&cfg.host.xuv_scaling)?,
-        sun: sun_unit(&cfg.host.flux_unit)?,
+        xuv: xuv_law(cfg)?,
+        xuv_scaling: cfg.host.xuv_scaling,
+        sun: cfg.host.flux_unit,
     })
     .map_err(|e| BuildError::Planet(e.to_string()))?;
     let escape_params = kp::EscapeParams {
-        mode: escape_mode(&cfg.escape.regime)?,
+        mode: cfg.escape.regime,
         efficiency: cfg.escape.efficiency,
         rr_requires_sonic_point_above_base: cfg.escape.rr_requires_sonic_point_above_base,
-        formula: escape_formula(&cfg.escape.formula)?,
+        formula: cfg.escape.formula,
         ..kp::EscapeParams::default()
     };
-    let components = escape_components(&cfg.escape.model)?;
-    let law = efficiency_law(&cfg.escape.efficiency_law)?;
+    let components = cfg.escape.model.components().to_vec();
+    let law = cfg.escape.efficiency_law;
     // The CR16 model alone keeps the CR16 adapter (the default; bit-identical tracks).
     let escape: Arc<dyn kelvin_engine::MassLoss> = if components == [kp::EscapeComponent::Cr16]
         && law == kp::EfficiencyLaw::Constant
@@ -797,25 +608,73 @@ pub fn table_checksums() -> Vec<(String, String)> {
 mod escape_model_tests {
     use super::*;
 
-    fn cfg(extra: &str) -> Config {
+    fn parse(extra: &str) -> Result<Config, ConfigError> {
         let text = format!("[planet]\nmass_mearth = 6\nf_env = 0.02\na_au = 0.1\n{extra}");
-        Config::from_toml_str(&text, "t.toml").unwrap()
+        Config::from_toml_str(&text, "t.toml")
+    }
+
+    fn cfg(extra: &str) -> Config {
+        parse(extra).unwrap()
+    }
+
+    /// The configuration is refused when read, with a message naming `value`.
+    fn refused_when_read(text: &str, value: &str) {
+        let err = parse(text).unwrap_err();
+        assert!(
+            matches!(&err, ConfigError::Parse { .. }) && err.to_string().contains(value),
+            "{err}"
+        );
     }
 
     #[test]
     fn unknown_escape_model_names_the_nearest() {
-        let err = validate(&cfg("[escape]\nmodel = \"cr16+core_powerd\"\n")).unwrap_err();
+        let err = parse("[escape]\nmodel = \"cr16+core_powerd\"\n").unwrap_err();
         let msg = err.to_string();
         assert!(
             msg.contains("core_powerd") && msg.contains("did you mean `core_powered`"),
             "{msg}"
         );
-        let err = validate(&cfg("[escape]\nmodel = \"cr16+cr16\"\n")).unwrap_err();
-        assert!(err.to_string().contains("twice"), "{err}");
-        validate(&cfg(
-            "[escape]\nmodel = \"cr16+kubyshkina18+core_powered\"\n",
-        ))
-        .unwrap();
+        refused_when_read("[escape]\nmodel = \"cr16+cr16\"\n", "twice");
+        let c = cfg("[escape]\nmodel = \"cr16 + kubyshkina18+core_powered\"\n");
+        validate(&c).unwrap();
+        assert_eq!(
+            c.escape.model.components(),
+            [
+                kelvin_planet::EscapeComponent::Cr16,
+                kelvin_planet::EscapeComponent::Kubyshkina18,
+                kelvin_planet::EscapeComponent::CorePowered
+            ]
+        );
+        // Written back as it is read: names joined by '+'.
+        assert!(toml::to_string(&c)
+            .unwrap()
+            .contains("model = \"cr16+kubyshkina18+core_powered\""));
+    }
+
+    #[test]
+    fn every_choice_key_refuses_an_unknown_name_when_read() {
+        for (section, key) in [
+            ("planet", "core"),
+            ("planet", "core_radius"),
+            ("eos", "id"),
+            ("eos", "metals"),
+            ("host", "xuv_scaling"),
+            ("host", "flux_unit"),
+            ("host", "luminosity_model"),
+            ("atm", "thermal_opacity"),
+            ("escape", "regime"),
+            ("escape", "xuv"),
+            ("escape", "formula"),
+            ("escape", "model"),
+            ("escape", "efficiency_law"),
+        ] {
+            let text = if section == "planet" {
+                format!("{key} = \"no_such_choice\"\n")
+            } else {
+                format!("[{section}]\n{key} = \"no_such_choice\"\n")
+            };
+            refused_when_read(&text, "no_such_choice");
+        }
     }
 
     #[test]
@@ -830,7 +689,7 @@ mod escape_model_tests {
         };
         refused("[escape]\ncore_powered_mu = -1\n", "core_powered_mu");
         refused("[escape]\nefficiency = -0.1\n", "efficiency");
-        refused("[escape]\nefficiency_law = \"owen_wu\"\n", "efficiency_law");
+        refused_when_read("[escape]\nefficiency_law = \"owen_wu\"\n", "owen_wu");
         refused(
             "[escape]\nxuv = \"jackson12\"\n[host]\nb_minus_v = 2.0\n",
             "b_minus_v",
@@ -844,10 +703,7 @@ mod escape_model_tests {
             "[host]\nluminosity_model = \"bhac15\"\n[run]\nage_gyr = 10\n",
             "age_gyr",
         );
-        refused(
-            "[host]\nluminosity_model = \"baraffe\"\n",
-            "luminosity_model",
-        );
+        refused_when_read("[host]\nluminosity_model = \"baraffe\"\n", "baraffe");
         validate(&cfg(
             "[host]\nluminosity_model = \"bhac15\"\n[run]\nage_gyr = 5\n",
         ))

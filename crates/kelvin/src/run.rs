@@ -340,7 +340,7 @@ fn header(cfg: &Config, tables: &SharedTables) -> Vec<(String, Cell)> {
         ("opacity".into(), Cell::S(tables.opacity.id().into())),
         ("atm".into(), Cell::S("guillot10".into())),
         ("escape".into(), Cell::S("murray_clay09".into())),
-        ("xuv".into(), Cell::S(cfg.escape.xuv.clone())),
+        ("xuv".into(), Cell::S(cfg.escape.xuv.name().into())),
         (
             "initial_mass_mearth".into(),
             Cell::F(cfg.planet.mass_mearth.unwrap_or(f64::NAN)),

@@ -42,6 +42,93 @@ impl EscapeComponent {
     }
 }
 
+/// The escape models of a run (`escape.model`): one or more [`EscapeComponent`]s, written
+/// as their names joined by `+` (e.g. `"cr16+core_powered"`), each at most once. Parsed (and
+/// so checked) when the configuration is read.
+#[derive(Debug, Clone, PartialEq, Eq, Serialize, Deserialize)]
+#[serde(try_from = "String", into = "String")]
+pub struct EscapeModel(Vec<EscapeComponent>);
+
+impl EscapeModel {
+    /// The components, in the order given.
+    pub fn components(&self) -> &[EscapeComponent] {
+        &self.0
+    }
+}
+
+impl From<EscapeComponent> for EscapeModel {
+    /// One model alone.
+    fn from(c: EscapeComponent) -> Self {
+        Self(vec![c])
+    }
+}
+
+impl Default for EscapeModel {
+    /// CR16 photo-evaporation alone.
+    fn default() -> Self {
+        Self(vec![EscapeComponent::Cr16])
+    }
+}
+
+/// An `escape.model` text that names an unknown or repeated model.
+#[derive(Debug, Clone, PartialEq, Eq, thiserror::Error)]
+pub enum EscapeModelError {
+    /// A name that is no escape model.
+    #[error("unknown escape model `{name}`{}; expected one or more of {} joined by '+'",
+        .suggestion.map(|s| format!(" (did you mean `{s}`?)")).unwrap_or_default(),
+        EscapeComponent::ALL.map(|c| c.name()).join(", "))]
+    Unknown {
+        /// The name given.
+        name: String,
+        /// The nearest valid name.
+        suggestion: Option<&'static str>,
+    },
+    /// A model named twice.
+    #[error("escape model `{0}` is named twice")]
+    Repeated(&'static str),
+}
+
+impl std::str::FromStr for EscapeModel {
+    type Err = EscapeModelError;
+    fn from_str(s: &str) -> Result<Self, Self::Err> {
+        let mut out = Vec::new();
+        for part in s.split('+').map(str::trim) {
+            let c = EscapeComponent::from_name(part).ok_or_else(|| EscapeModelError::Unknown {
+                name: part.into(),
+                suggestion: kelvin_api::suggest::nearest(
+                    part,
+                    EscapeComponent::ALL.map(|c| c.name()),
+                ),
+            })?;
+            if out.contains(&c) {
+                return Err(EscapeModelError::Repeated(c.name()));
+            }
+            out.push(c);
+        }
+        Ok(Self(out))
+    }
+}
+
+impl TryFrom<String> for EscapeModel {
+    type Error = EscapeModelError;
+    fn try_from(s: String) -> Result<Self, Self::Error> {
+        s.parse()
+    }
+}
+
+impl From<EscapeModel> for String {
+    fn from(m: EscapeModel) -> String {
+        m.to_string()
+    }
+}
+
+impl std::fmt::Display for EscapeModel {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        let names: Vec<&str> = self.0.iter().map(|c| c.name()).collect();
+        f.write_str(&names.join("+"))
+    }
+}
+
 /// How the energy-limited efficiency of the CR16 component is set.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Deserialize, Default)]
 #[serde(rename_all = "snake_case")]

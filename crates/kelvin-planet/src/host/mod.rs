@@ -107,6 +107,86 @@ impl Default for LuminosityHistory {
     }
 }
 
+/// The luminosity history a run configuration names (`host.luminosity_model`); its
+/// parameters come from the other `[host]` keys.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Deserialize, Default)]
+#[serde(rename_all = "snake_case")]
+pub enum LuminosityModel {
+    /// [`LuminosityHistory::Constant`] at `host.luminosity_lsun` (CR16).
+    #[default]
+    Constant,
+    /// [`LuminosityHistory::Bhac15`] from `host.stellar_age_at_start_myr`.
+    Bhac15,
+}
+
+/// The XUV history a run configuration names (`escape.xuv`), each with its published
+/// coefficients; [`XuvHistory::law`] gives the [`XuvLaw`].
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Deserialize, Default)]
+#[serde(rename_all = "snake_case")]
+pub enum XuvHistory {
+    /// Ribas et al. (2005), saturated before 0.1 Gyr (CR16 §2.3).
+    #[default]
+    Ribas05,
+    /// [`XuvLaw::ribas05_unsaturated`] (physics_params.md §8c).
+    Ribas05Unsaturated,
+    /// The CR16 lineage's EUV law (physics_params.md §4), held at its 10 Myr value before.
+    Cr16Lineage,
+    /// Jackson et al. (2012) Table 2, row by the host's (B−V)₀.
+    Jackson12,
+    /// Sanz-Forcada et al. (2011) eqs. 3 and 5.
+    SanzForcada11,
+    /// Tu et al. (2015), slow rotator.
+    Tu15Slow,
+    /// Tu et al. (2015), medium rotator.
+    Tu15Medium,
+    /// Tu et al. (2015), fast rotator.
+    Tu15Fast,
+}
+
+impl XuvHistory {
+    /// Config name.
+    pub fn name(self) -> &'static str {
+        match self {
+            Self::Ribas05 => "ribas05",
+            Self::Ribas05Unsaturated => "ribas05_unsaturated",
+            Self::Cr16Lineage => "cr16_lineage",
+            Self::Jackson12 => "jackson12",
+            Self::SanzForcada11 => "sanz_forcada11",
+            Self::Tu15Slow => "tu15_slow",
+            Self::Tu15Medium => "tu15_medium",
+            Self::Tu15Fast => "tu15_fast",
+        }
+    }
+
+    /// The law, with the host's (B−V)₀ for `jackson12` (its range is checked by
+    /// [`Host::new`]).
+    pub fn law(self, b_minus_v: f64) -> XuvLaw {
+        match self {
+            Self::Ribas05 => XuvLaw::default(),
+            Self::Ribas05Unsaturated => XuvLaw::ribas05_unsaturated(),
+            // The lineage law has no saturation; it is held at its 10 Myr value before 10 Myr
+            // (the default start of mass loss, CR16 §2.3), so that F_XUV is defined at age 0
+            // and the imposed rates are those of the unsaturated law.
+            Self::Cr16Lineage => XuvLaw::Cr16Lineage {
+                log10_l_euv_1gyr_erg_s: 29.12,
+                slope: 1.24,
+                t_sat_gyr: Some(0.01),
+            },
+            Self::Jackson12 => XuvLaw::Jackson12 { b_minus_v },
+            Self::SanzForcada11 => XuvLaw::SanzForcada11,
+            Self::Tu15Slow => XuvLaw::Tu15 {
+                rotator: Rotator::Slow,
+            },
+            Self::Tu15Medium => XuvLaw::Tu15 {
+                rotator: Rotator::Medium,
+            },
+            Self::Tu15Fast => XuvLaw::Tu15 {
+                rotator: Rotator::Fast,
+            },
+        }
+    }
+}
+
 /// XUV (or EUV) emission law of the host.
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
 #[serde(tag = "law", rename_all = "snake_case", deny_unknown_fields)]
@@ -197,7 +277,9 @@ impl XuvLaw {
 pub enum XuvScaling {
     /// L_XUV ∝ L_bol: the solar law times L_bol(t)/L☉ (a fixed L_XUV/L_bol ratio, as
     /// VPLanet's f_sat L_bol form). Identical to `Solar` for a 1 L☉ host. Default.
+    /// Config name `bolometric`.
     #[default]
+    #[serde(rename = "bolometric", alias = "with_bolometric")]
     WithBolometric,
     /// The solar law as is, whatever the host's luminosity.
     Solar,

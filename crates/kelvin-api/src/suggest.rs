@@ -1,4 +1,4 @@
-//! "Did you mean" suggestions for unknown configuration keys.
+//! "Did you mean" suggestions for unknown configuration keys and values.
 
 /// Levenshtein edit distance between two ASCII-ish strings (by `char`).
 fn edit_distance(a: &str, b: &str) -> usize {
