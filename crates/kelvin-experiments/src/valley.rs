@@ -325,7 +325,10 @@ pub fn reproduce_valley(
     let mut hist_series = Vec::new();
     let mut scatter = Vec::new();
     use kelvin::planet::EscapeComponent as C;
-    for (i, (name, model)) in [("photoevaporation", C::Cr16), ("core_powered", C::CorePowered)]
+    for (i, (name, model)) in [
+        ("photoevaporation", C::Cr16),
+        ("core_powered", C::CorePowered),
+    ]
     .into_iter()
     .enumerate()
     {

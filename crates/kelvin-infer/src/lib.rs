@@ -244,11 +244,13 @@ pub fn parse_cores(s: &str) -> Result<Vec<CoreChoice>, InferError> {
     }
     s.split(',')
         .map(|c| {
-            kelvin::config::parse_choice("planet", "core", c.trim()).map_err(|_| InferError::Invalid {
-                what: "--core",
-                value: c.to_string(),
-                reason: "expected rocky, icerock, icerock5050, any, or a comma-separated list"
-                    .into(),
+            kelvin::config::parse_choice("planet", "core", c.trim()).map_err(|_| {
+                InferError::Invalid {
+                    what: "--core",
+                    value: c.to_string(),
+                    reason: "expected rocky, icerock, icerock5050, any, or a comma-separated list"
+                        .into(),
+                }
             })
         })
         .collect()

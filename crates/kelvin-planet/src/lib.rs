@@ -21,15 +21,16 @@ pub use atm::{
     ThermalOpacity,
 };
 pub use escape::{
-    EfficiencyLaw, EscapeComponent, EscapeError, EscapeModel, EscapeModelError, EscapeFormula, EscapeInput, EscapeMode,
-    EscapeParams, EscapeRate, EscapeRegime, EscapeSuite, MurrayClay09, SuiteInput, SuiteParams,
-    SuiteRate, SuiteRegime,
+    EfficiencyLaw, EscapeComponent, EscapeError, EscapeFormula, EscapeInput, EscapeMode,
+    EscapeModel, EscapeModelError, EscapeParams, EscapeRate, EscapeRegime, EscapeSuite,
+    MurrayClay09, SuiteInput, SuiteParams, SuiteRate, SuiteRegime,
 };
 pub use heavy_core::{
     CoreError, CoreKind, CoreRadiusRelation, HeavyCore, HeavyCoreParams, RadiogenicParams,
 };
 pub use host::{
-    Host, HostError, HostParams, LuminosityHistory, LuminosityModel, Orbit, OrbitState, SunUnit, XuvHistory, XuvLaw, XuvScaling,
+    Host, HostError, HostParams, LuminosityHistory, LuminosityModel, Orbit, OrbitState, SunUnit,
+    XuvHistory, XuvLaw, XuvScaling,
 };
 
 use thiserror::Error;

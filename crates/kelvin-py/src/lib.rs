@@ -882,11 +882,12 @@ fn eos_eval(
     if p_bar.len() != t_k.len() {
         return Err(PyValueError::new_err("p_bar and t_k differ in length"));
     }
+    let config_err = |e: kelvin::config::ConfigError| ConfigError::new_err(e.to_string());
     let cfg = kelvin::config::EosConfig {
-        id: eos,
+        id: kelvin::config::parse_choice("eos", "id", &eos).map_err(config_err)?,
         y,
         z,
-        metals,
+        metals: kelvin::config::parse_choice("eos", "metals", &metals).map_err(config_err)?,
         premixed: false,
         ..kelvin::config::EosConfig::default()
     };

@@ -20,7 +20,8 @@ pub mod suite;
 
 pub use murray_clay09::MurrayClay09;
 pub use suite::{
-    EfficiencyLaw, EscapeComponent, EscapeModel, EscapeModelError, EscapeSuite, SuiteInput, SuiteParams, SuiteRate, SuiteRegime,
+    EfficiencyLaw, EscapeComponent, EscapeModel, EscapeModelError, EscapeSuite, SuiteInput,
+    SuiteParams, SuiteRate, SuiteRegime,
 };
 
 use crate::Req;
