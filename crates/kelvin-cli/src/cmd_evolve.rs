@@ -2,8 +2,8 @@
 
 use clap::{Args, ValueEnum};
 use indicatif::{ProgressBar, ProgressStyle};
-use kelvin::config::{parse_choice, Config};
-use kelvin::physics::{validate, SharedTables};
+use kelvin::config::{set_dotted, Config};
+use kelvin::physics::SharedTables;
 use kelvin::run::{evolve_to_dir, resume_to_dir, RunOutput};
 use std::io::IsTerminal;
 use std::path::PathBuf;
@@ -77,53 +77,54 @@ pub struct EvolveArgs {
     pub quiet: bool,
 }
 
-/// Builds the configuration from the file and the flags.
+/// Builds the configuration from the file and the flags: each flag sets its dotted key in
+/// the file's table (flags win over the file and its preset), read and checked once.
 pub fn config_from(a: &EvolveArgs) -> Result<Config, Box<dyn std::error::Error>> {
-    let mut cfg = match (&a.config, &a.preset) {
-        (Some(p), preset) => Config::from_file_with_preset(p, preset.as_deref())?,
-        (None, Some(preset)) => Config::from_preset(preset)?,
-        (None, None) => Config::default(),
+    let (mut table, origin) = match &a.config {
+        Some(p) => (Config::read_table(p)?, p.display().to_string()),
+        None => (toml::Table::new(), "<flags>".to_string()),
     };
-    let p = &mut cfg.planet;
-    if a.mass_mearth.is_some() {
-        p.mass_mearth = a.mass_mearth;
+    let float = |v: Option<f64>| v.map(toml::Value::Float);
+    let flags: [(&str, Option<toml::Value>); 12] = [
+        ("planet.mass_mearth", float(a.mass_mearth)),
+        ("planet.f_env", float(a.f_env)),
+        ("planet.a_au", float(a.a_au)),
+        ("planet.flux_fearth", float(a.flux_fearth)),
+        ("planet.core", a.core.clone().map(toml::Value::String)),
+        ("run.age_gyr", float(a.age_gyr)),
+        (
+            "run.mass_loss",
+            a.mass_loss
+                .map(|m| toml::Value::Boolean(matches!(m, OnOff::On))),
+        ),
+        (
+            "run.out",
+            a.out
+                .as_ref()
+                .map(|o| toml::Value::String(o.display().to_string())),
+        ),
+        (
+            "run.overwrite",
+            a.overwrite.then_some(toml::Value::Boolean(true)),
+        ),
+        (
+            "run.checkpoint_every_steps",
+            a.checkpoint_every.map(|n| toml::Value::Integer(n as i64)),
+        ),
+        ("host.luminosity_lsun", float(a.host_lsun)),
+        ("host.mass_msun", float(a.host_msun)),
+    ];
+    let mut origin = origin;
+    for (key, value) in flags {
+        if let Some(v) = value {
+            set_dotted(&mut table, key, v, "<flags>")?;
+            if a.config.is_some() && !origin.ends_with(" with flags") {
+                origin.push_str(" with flags");
+            }
+        }
     }
-    if a.f_env.is_some() {
-        p.f_env = a.f_env;
-    }
-    if a.a_au.is_some() {
-        p.a_au = a.a_au;
-        p.flux_fearth = None;
-    }
-    if a.flux_fearth.is_some() {
-        p.flux_fearth = a.flux_fearth;
-        p.a_au = None;
-    }
-    if let Some(c) = &a.core {
-        p.core = parse_choice("planet", "core", c)?;
-    }
-    if let Some(t) = a.age_gyr {
-        cfg.run.age_gyr = t;
-    }
-    if let Some(m) = a.mass_loss {
-        cfg.run.mass_loss = matches!(m, OnOff::On);
-    }
-    if let Some(o) = &a.out {
-        cfg.run.out = o.clone();
-    }
-    if a.overwrite {
-        cfg.run.overwrite = true;
-    }
-    if let Some(n) = a.checkpoint_every {
-        cfg.run.checkpoint_every_steps = n;
-    }
-    if let Some(l) = a.host_lsun {
-        cfg.host.luminosity_lsun = l;
-    }
-    if let Some(m) = a.host_msun {
-        cfg.host.mass_msun = m;
-    }
-    validate(&cfg)?;
+    let cfg = Config::from_table_with_preset(table, &origin, a.preset.as_deref())?;
+    cfg.required_planet()?;
     Ok(cfg)
 }
 

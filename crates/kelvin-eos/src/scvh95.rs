@@ -1155,7 +1155,9 @@ const FILES: [(&str, &str); 6] = [
     ("README.scvh", include_str!("../data/scvh95/README.scvh")),
 ];
 #[cfg(test)]
-const SHA256SUMS: &str = include_str!("../data/scvh95/SHA256SUMS");
+/// SHA-256 checksums of the embedded SCvH95 tables (`sha256sum` format: digest, two spaces,
+/// file name under `data/scvh95/`); every table is checked against them when loaded.
+pub const SHA256SUMS: &str = include_str!("../data/scvh95/SHA256SUMS");
 
 /// Verifies `files` against a `sha256sum`-format list: every file listed, every hash equal.
 pub fn verify_checksums(sums: &str, files: &[(&str, &str)]) -> Result<(), EosError> {

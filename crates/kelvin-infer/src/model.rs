@@ -61,7 +61,7 @@ pub fn run_track(cfg: &Config, tables: &SharedTables, ages_gyr: &[f64]) -> Track
         f_env: vec![f64::NAN; n],
         stop,
     };
-    if let Err(e) = kelvin::physics::validate(cfg) {
+    if let Err(e) = cfg.check() {
         return failed(format!("error: {e}"));
     }
     let core_mass =

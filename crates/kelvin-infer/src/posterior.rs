@@ -557,7 +557,7 @@ pub fn run(obs: &Observation, opts: &Options) -> Result<Inference, InferError> {
     base.planet.flux_fearth = obs.flux_fearth;
     base.host.luminosity_lsun = obs.host_lsun;
     base.host.mass_msun = obs.host_msun;
-    kelvin::physics::validate(&base)?;
+    base.check()?;
     let tables = SharedTables::load(&base)?;
     let opts = &Options {
         base,

@@ -27,6 +27,10 @@ pub mod opal_gs98;
 pub mod table;
 pub mod tabulated;
 
+/// SHA-256 checksums of the opacity tables embedded in this crate (`sha256sum` format:
+/// digest, two spaces, file name under `data/`).
+pub const SHA256SUMS: &str = include_str!("../data/SHA256SUMS");
+
 pub use cr16::{BlendShape, Cr16Opacity, Cr16Options};
 pub use freedman08::{Freedman08, FreedmanZScaling};
 pub use freedman14::{Freedman14, Freedman14Domain, Freedman14Value};

@@ -9,7 +9,7 @@
 use kelvin::config::{sections, Config};
 use kelvin::grid::{merge, run_grid, GridSpec, GridTable, RunOptions, RunPoint, RunResult};
 use kelvin::gridrun::{point_config, run_point, validate_spec};
-use kelvin::physics::{validate, BuildError, SharedTables};
+use kelvin::physics::{BuildError, SharedTables};
 use kelvin::run::{evolve_to_dir, RunError};
 use kelvin::rundir::StagedRunDir;
 use pyo3::exceptions::{PyOSError, PyRuntimeError, PyValueError};
@@ -296,10 +296,9 @@ fn resolve(
         (false, false) => {}
     }
     merge_tables(&mut base, over);
-    let text = toml::to_string(&base).map_err(|e| ConfigError::new_err(e.to_string()))?;
-    let cfg =
-        Config::from_toml_str(&text, &origin).map_err(|e| ConfigError::new_err(e.to_string()))?;
-    validate(&cfg).map_err(|e| ConfigError::new_err(e.to_string()))?;
+    let config_err = |e: kelvin::config::ConfigError| ConfigError::new_err(e.to_string());
+    let cfg = Config::from_table(base, &origin).map_err(config_err)?;
+    cfg.required_planet().map_err(config_err)?;
     Ok(cfg)
 }
 
@@ -339,7 +338,6 @@ fn evolve_dir<'py>(
         .map_err(|e| ConfigError::new_err(e.to_string()))?;
     cfg.run.out = out;
     cfg.run.overwrite = overwrite;
-    validate(&cfg).map_err(|e| ConfigError::new_err(e.to_string()))?;
     let result = py.allow_threads(|| {
         guarded(|| {
             let tables = SharedTables::load(&cfg).map_err(|e| match e {
@@ -582,7 +580,7 @@ fn run_spec(
     let total = (0..spec.n_runs()).filter(|&id| in_shard(id)).count();
     counter.0.total.store(total as u64, Ordering::Relaxed);
     let first = match spec.run(0) {
-        Some(p) => point_config(&p).map_err(Failure::Config)?,
+        Some(p) => point_config(&p).map_err(|e| Failure::Config(e.to_string()))?,
         None => Config::default(),
     };
     if spec
@@ -592,7 +590,7 @@ fn run_spec(
     {
         for id in 1..spec.n_runs() {
             let Some(p) = spec.run(id) else { continue };
-            let c = point_config(&p).map_err(Failure::Config)?;
+            let c = point_config(&p).map_err(|e| Failure::Config(e.to_string()))?;
             if c.eos != first.eos || c.kap != first.kap {
                 return Err(Failure::Config(format!(
                     "the [eos] and [kap] sections must be the same for every grid point (one \
@@ -731,7 +729,7 @@ fn population_csv(
             let mut first: Option<Config> = None;
             for s in &specs {
                 let c = match s.run(0) {
-                    Some(p) => point_config(&p).map_err(Failure::Config)?,
+                    Some(p) => point_config(&p).map_err(|e| Failure::Config(e.to_string()))?,
                     None => Config::default(),
                 };
                 match &first {
@@ -816,7 +814,7 @@ fn merge_csv(texts: Vec<String>) -> PyResult<String> {
 fn dotted_key(name: &str) -> PyResult<String> {
     let key = dotted(name).map_err(ConfigError::new_err)?;
     if key != "preset" {
-        kelvin::gridrun::validate_key(&key).map_err(ConfigError::new_err)?;
+        kelvin::gridrun::validate_key(&key).map_err(|e| ConfigError::new_err(e.to_string()))?;
     }
     Ok(key)
 }

@@ -1,49 +1,33 @@
 //! Runs a declared grid ([`kelvin_grid::GridSpec`]) of kelvin evolutions: each grid point is a
 //! run configuration, evolved in memory and sampled at the requested ages.
 
-use crate::config::{sections, Config};
+use crate::config::{Config, ConfigError};
 use crate::physics::SharedTables;
 use crate::run::{evolve_in_memory, history_values};
 use kelvin_engine::{HistoryRow, Observer};
 use kelvin_grid::{GridSpec, RunPoint, RunResult};
 
 /// Checks that a dotted grid key (`planet.mass_mearth`) names a documented config key.
-pub fn validate_key(key: &str) -> Result<(), String> {
-    let (sec, k) = key
-        .split_once('.')
-        .ok_or_else(|| format!("`{key}` is not of the form section.key"))?;
-    let secs = sections();
-    let Some((_, fields)) = secs.iter().find(|(s, _)| *s == sec) else {
-        return Err(format!(
-            "unknown section `{sec}` (sections: {})",
-            secs.iter().map(|(s, _)| *s).collect::<Vec<_>>().join(", ")
-        ));
-    };
-    if fields.iter().any(|f| f.key == k) {
-        Ok(())
-    } else {
-        let near = crate::suggest::nearest(k, fields.iter().map(|f| f.key));
-        Err(match near {
-            Some(n) => format!("unknown key `{k}` in [{sec}] (did you mean `{n}`?)"),
-            None => format!("unknown key `{k}` in [{sec}]"),
-        })
-    }
+pub fn validate_key(key: &str) -> Result<(), ConfigError> {
+    crate::config::split_dotted(key, "grid axis").map(|_| ())
 }
 
-/// The run configuration of a grid point.
-pub fn point_config(point: &RunPoint) -> Result<Config, String> {
-    let text = toml::to_string(&point.config).map_err(|e| e.to_string())?;
-    let cfg = Config::from_toml_str(&text, &format!("grid point {}", point.run_id))
-        .map_err(|e| e.to_string())?;
-    crate::physics::validate(&cfg).map_err(|e| e.to_string())?;
+/// The run configuration of a grid point: its table (the base config with the point's axis
+/// values set) deserialised and checked once, with the keys a run needs.
+pub fn point_config(point: &RunPoint) -> Result<Config, ConfigError> {
+    let cfg = Config::from_table(
+        point.config.clone(),
+        &format!("grid point {}", point.run_id),
+    )?;
+    cfg.required_planet()?;
     Ok(cfg)
 }
 
 /// Checks every point's configuration before anything runs.
 pub fn validate_spec(spec: &GridSpec) -> Result<(), kelvin_grid::GridError> {
-    spec.validate_keys(&validate_key)?;
+    spec.validate_keys(&|k| validate_key(k).map_err(|e| e.to_string()))?;
     spec.validate_configs(&|p| {
-        let cfg = point_config(p)?;
+        let cfg = point_config(p).map_err(|e| e.to_string())?;
         match p
             .ages_gyr
             .iter()
@@ -131,7 +115,7 @@ fn interpolate(a: &[(&'static str, f64)], b: &[(&'static str, f64)], w: f64) -> 
 
 /// Evolves one grid point and samples its history.
 pub fn run_point(point: &RunPoint, tables: &SharedTables) -> Result<RunResult, String> {
-    let cfg = point_config(point)?;
+    let cfg = point_config(point).map_err(|e| e.to_string())?;
     let mut s = Sampler::new(point.ages_gyr.iter().map(|a| a * 1.0e9).collect());
     let summary = evolve_in_memory(&cfg, tables, &mut s).map_err(|e| e.to_string())?;
     if summary.steps == 0 {

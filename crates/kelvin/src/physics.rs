@@ -1,6 +1,6 @@
 //! Builds the microphysics objects named in a [`Config`](crate::config::Config).
 
-use crate::config::{Config, ConfigError, CoreChoice, EosConfig};
+use crate::config::{Config, ConfigError, EosConfig};
 use kelvin_api::{Composition, Eos};
 use kelvin_eos::cms19::{Cms19, Cms19Table};
 use kelvin_eos::{EosId, Scvh95, Scvh95Options};
@@ -102,212 +102,13 @@ pub struct RunSetup {
     pub controls: kelvin_engine::Controls,
 }
 
-fn invalid(section: &'static str, key: &'static str, value: f64, reason: &str) -> ConfigError {
-    ConfigError::Invalid {
-        section,
-        key,
-        value: value.to_string(),
-        reason: reason.into(),
-    }
-}
-
-/// Checks every value of a configuration that can be checked without running anything.
-pub fn validate(cfg: &Config) -> Result<(), ConfigError> {
-    let p = &cfg.planet;
-    let m = p.mass_mearth.ok_or_else(|| ConfigError::Invalid {
-        section: "planet",
-        key: "mass_mearth",
-        value: "(unset)".into(),
-        reason: "the total planet mass is required".into(),
-    })?;
-    if !(m.is_finite() && m > 0.0) {
-        return Err(invalid(
-            "planet",
-            "mass_mearth",
-            m,
-            "must be a positive number of Earth masses",
-        ));
-    }
-    let f = p.f_env.ok_or_else(|| ConfigError::Invalid {
-        section: "planet",
-        key: "f_env",
-        value: "(unset)".into(),
-        reason: "the envelope mass fraction is required".into(),
-    })?;
-    if !(f.is_finite() && (1e-8..1.0).contains(&f)) {
-        return Err(invalid(
-            "planet",
-            "f_env",
-            f,
-            "must lie in [1e-8, 1) (M_env / M_p; thinner envelopes are a bare core)",
-        ));
-    }
-    match (p.a_au, p.flux_fearth) {
-        (Some(_), Some(_)) => {
-            return Err(ConfigError::Invalid {
-                section: "planet",
-                key: "a_au",
-                value: "set together with flux_fearth".into(),
-                reason: "give the orbit or the flux, not both".into(),
-            })
-        }
-        (None, None) => {
-            return Err(ConfigError::Invalid {
-                section: "planet",
-                key: "a_au",
-                value: "(unset)".into(),
-                reason: "give planet.a_au or planet.flux_fearth".into(),
-            })
-        }
-        (Some(a), None) if !(a.is_finite() && a > 0.0) => {
-            return Err(invalid(
-                "planet",
-                "a_au",
-                a,
-                "must be a positive distance in AU",
-            ))
-        }
-        (None, Some(s)) if !(s.is_finite() && s > 0.0) => {
-            return Err(invalid(
-                "planet",
-                "flux_fearth",
-                s,
-                "must be a positive flux in F_earth",
-            ))
-        }
-        _ => {}
-    }
-    let inits = [
-        p.initial_entropy_kb,
-        p.initial_luminosity_erg_s,
-        p.initial_radius_rearth,
-    ];
-    if inits.iter().filter(|v| v.is_some()).count() > 1 {
-        return Err(ConfigError::Invalid {
-            section: "planet",
-            key: "initial_entropy_kb",
-            value: "several initial-state keys".into(),
-            reason: "give at most one of initial_entropy_kb, initial_luminosity_erg_s, initial_radius_rearth".into(),
-        });
-    }
-    for v in inits.into_iter().flatten() {
-        if !(v.is_finite() && v > 0.0) {
-            return Err(invalid("planet", "initial_*", v, "must be positive"));
-        }
-    }
-    let h = &cfg.host;
-    if !(h.luminosity_lsun.is_finite() && h.luminosity_lsun > 0.0) {
-        return Err(invalid(
-            "host",
-            "luminosity_lsun",
-            h.luminosity_lsun,
-            "must be positive",
-        ));
-    }
-    if !(h.mass_msun.is_finite() && h.mass_msun > 0.0) {
-        return Err(invalid(
-            "host",
-            "mass_msun",
-            h.mass_msun,
-            "must be positive",
-        ));
-    }
-    let r = &cfg.run;
-    if !(r.age_gyr.is_finite() && r.age_gyr > 0.0) {
-        return Err(invalid(
-            "run",
-            "age_gyr",
-            r.age_gyr,
-            "must be a positive age in Gyr",
-        ));
-    }
-    let a = &cfg.atm;
-    if !(a.tau_boundary.is_finite() && a.tau_boundary > 0.0) {
-        return Err(invalid(
-            "atm",
-            "tau_boundary",
-            a.tau_boundary,
-            "must be positive",
-        ));
-    }
-    if !(a.kappa_v_cm2_g.is_finite() && a.kappa_v_cm2_g > 0.0) {
-        return Err(invalid(
-            "atm",
-            "kappa_v_cm2_g",
-            a.kappa_v_cm2_g,
-            "must be positive",
-        ));
-    }
-    if !(a.bond_albedo.is_finite() && (0.0..1.0).contains(&a.bond_albedo)) {
-        return Err(invalid(
-            "atm",
-            "bond_albedo",
-            a.bond_albedo,
-            "must lie in [0, 1)",
-        ));
-    }
-    let e = &cfg.escape;
-    if !(e.efficiency.is_finite() && e.efficiency > 0.0 && e.efficiency <= 1.0) {
-        return Err(invalid(
-            "escape",
-            "efficiency",
-            e.efficiency,
-            "must lie in (0, 1]",
-        ));
-    }
-    if !(e.core_powered_mu.is_finite() && e.core_powered_mu > 0.0) {
-        return Err(invalid(
-            "escape",
-            "core_powered_mu",
-            e.core_powered_mu,
-            "must be a positive mean molecular weight in m_H",
-        ));
-    }
-    if !(e.boil_off_end_myr.is_finite() && e.boil_off_end_myr >= 0.0) {
-        return Err(invalid(
-            "escape",
-            "boil_off_end_myr",
-            e.boil_off_end_myr,
-            "must be a non-negative age in Myr",
-        ));
-    }
-    xuv_law(cfg)?;
-    luminosity_history(cfg)?;
-    let relation = p.core_radius;
-    let kind = core_kind(p.core);
-    if !relation.covers(kind) {
-        return Err(ConfigError::Invalid {
-            section: "planet",
-            key: "core_radius",
-            value: relation.name().into(),
-            reason: format!(
-                "{} has no {} core (planet.core = {:?}); lineage_v40 and cr16_fits cover every core",
-                relation.name(),
-                kind.name(),
-                p.core
-            ),
-        });
-    }
-    Ok(())
-}
-
 /// Core radius [R⊕] of a core of `core_mass_mearth` [M⊕] with the configuration's
 /// `planet.core` and `planet.core_radius` (what a run of this configuration uses).
 pub fn core_radius_rearth(cfg: &Config, core_mass_mearth: f64) -> Result<f64, BuildError> {
     cfg.planet
         .core_radius
-        .radius_rearth(core_kind(cfg.planet.core), core_mass_mearth)
+        .radius_rearth(cfg.planet.core.kind(), core_mass_mearth)
         .map_err(|e| BuildError::Planet(e.to_string()))
-}
-
-/// The core composition of a configuration's `planet.core`.
-fn core_kind(core: CoreChoice) -> kelvin_planet::CoreKind {
-    use kelvin_planet::CoreKind;
-    match core {
-        CoreChoice::Rocky => CoreKind::Rocky,
-        CoreChoice::Icerock => CoreKind::IceRock,
-        CoreChoice::Icerock5050 => CoreKind::IceRock5050,
-    }
 }
 
 /// The escape models beyond CR16 ([`kelvin_planet::EscapeSuite`]) as the engine's mass-loss
@@ -358,92 +159,11 @@ impl kelvin_engine::MassLoss for SuiteEscape {
     }
 }
 
-fn luminosity_history(cfg: &Config) -> Result<kelvin_planet::host::LuminosityHistory, ConfigError> {
-    use kelvin_planet::{host::LuminosityHistory, LuminosityModel};
-    let h = &cfg.host;
-    match h.luminosity_model {
-        LuminosityModel::Constant => Ok(LuminosityHistory::Constant {
-            l_bol_lsun: h.luminosity_lsun,
-        }),
-        LuminosityModel::Bhac15 => {
-            // The embedded BHAC15 tracks (kelvin_planet::host::bhac15): 0.1, 0.15 and 0.2 to 1.4
-            // M_sun every 0.1; the nearest within 1 %, else linear in log M between the two bracketing.
-            use kelvin_planet::host::bhac15;
-            let Ok((age_lo_yr, age_hi_yr)) = bhac15::age_range_yr(h.mass_msun) else {
-                return Err(invalid(
-                    "host",
-                    "mass_msun",
-                    h.mass_msun,
-                    &format!(
-                        "luminosity_model = bhac15 embeds the tracks of 0.1, 0.15 and 0.2 to 1.4 M_sun (every 0.1): \
-                         host masses {:.3}-{:.3} M_sun (the nearest track within 1 %, else \
-                         interpolated in log M between the two bracketing tracks)",
-                        bhac15::mass_lo_msun(),
-                        bhac15::mass_hi_msun()
-                    ),
-                ));
-            };
-            if !(h.stellar_age_at_start_myr.is_finite() && h.stellar_age_at_start_myr >= 0.0) {
-                return Err(invalid(
-                    "host",
-                    "stellar_age_at_start_myr",
-                    h.stellar_age_at_start_myr,
-                    "must be a non-negative age in Myr",
-                ));
-            }
-            let start_yr = h.stellar_age_at_start_myr * 1.0e6;
-            if start_yr < age_lo_yr {
-                return Err(invalid(
-                    "host",
-                    "stellar_age_at_start_myr",
-                    h.stellar_age_at_start_myr,
-                    &format!(
-                        "the embedded BHAC15 track(s) for {} M_sun start at a stellar age of {:.3} Myr",
-                        h.mass_msun,
-                        age_lo_yr / 1.0e6
-                    ),
-                ));
-            }
-            let end_yr = start_yr + cfg.run.age_gyr * 1.0e9;
-            if end_yr.is_nan() || end_yr > age_hi_yr {
-                return Err(invalid(
-                    "run",
-                    "age_gyr",
-                    cfg.run.age_gyr,
-                    &format!(
-                        "the embedded BHAC15 track(s) for {} M_sun end at a stellar age of {:.4} Gyr",
-                        h.mass_msun,
-                        age_hi_yr / 1.0e9
-                    ),
-                ));
-            }
-            Ok(LuminosityHistory::Bhac15 {
-                stellar_age_at_start_myr: h.stellar_age_at_start_myr,
-            })
-        }
-    }
-}
-
-/// The XUV law of `escape.xuv`; `jackson12` needs `host.b_minus_v` within its table.
-fn xuv_law(cfg: &Config) -> Result<kelvin_planet::XuvLaw, ConfigError> {
-    let b_minus_v = cfg.host.b_minus_v;
-    if cfg.escape.xuv == kelvin_planet::XuvHistory::Jackson12
-        && !(b_minus_v.is_finite() && (0.29..=1.41).contains(&b_minus_v))
-    {
-        return Err(invalid(
-            "host",
-            "b_minus_v",
-            b_minus_v,
-            "escape.xuv = jackson12 covers (B-V)_0 = 0.29-1.41 (Jackson et al. 2012 Table 2)",
-        ));
-    }
-    Ok(cfg.escape.xuv.law(b_minus_v))
-}
-
 /// The engine's planet description for a validated configuration.
 pub fn planet_spec(cfg: &Config, comp: Composition) -> kelvin_engine::PlanetSpec {
     use crate::config::CoreChoice;
     use kelvin_engine::{CoreKind, InitialState};
+    // The engine's own core kind (one of the mirror types issue 26 removes).
     let p = &cfg.planet;
     let initial = match (
         p.initial_entropy_kb,
@@ -483,7 +203,7 @@ pub fn planet_spec(cfg: &Config, comp: Composition) -> kelvin_engine::PlanetSpec
 pub fn build_run(cfg: &Config, tables: &SharedTables) -> Result<RunSetup, BuildError> {
     use kelvin_engine::adapters::{Guillot10Boundary, HeavyCoreModel, PlanetEscape, PlanetHost};
     use kelvin_planet as kp;
-    validate(cfg)?;
+    cfg.required_planet()?;
     let spec = planet_spec(cfg, tables.composition);
     let resolved = spec.resolve().map_err(BuildError::Input)?;
     let atm = kp::Guillot10::new(kp::Guillot10Params {
@@ -493,7 +213,7 @@ pub fn build_run(cfg: &Config, tables: &SharedTables) -> Result<RunSetup, BuildE
         ..kelvin_engine::adapters::atmosphere_params(cfg.atm.bond_albedo)
     })
     .map_err(|e| BuildError::Planet(e.to_string()))?;
-    let kind = core_kind(cfg.planet.core);
+    let kind = cfg.planet.core.kind();
     let core = kp::HeavyCore::new(
         &kp::HeavyCoreParams {
             kind,
@@ -508,8 +228,8 @@ pub fn build_run(cfg: &Config, tables: &SharedTables) -> Result<RunSetup, BuildE
     .map_err(|e| BuildError::Planet(e.to_string()))?;
     let host = kp::Host::new(kp::HostParams {
         mass_msun: cfg.host.mass_msun,
-        luminosity: luminosity_history(cfg)?,
-        xuv: xuv_law(cfg)?,
+        luminosity: cfg.luminosity_history()?,
+        xuv: cfg.xuv_law()?,
         xuv_scaling: cfg.host.xuv_scaling,
         sun: cfg.host.flux_unit,
     })
@@ -583,11 +303,8 @@ pub enum BuildError {
 /// SHA-256 checksums of the tables embedded in the binary, as (file, hex digest).
 pub fn table_checksums() -> Vec<(String, String)> {
     let lists = [
-        (
-            "scvh95",
-            include_str!("../../kelvin-eos/data/scvh95/SHA256SUMS"),
-        ),
-        ("kap", include_str!("../../kelvin-kap/data/SHA256SUMS")),
+        ("scvh95", kelvin_eos::scvh95::SHA256SUMS),
+        ("kap", kelvin_kap::SHA256SUMS),
     ];
     let mut out = Vec::new();
     for (set, text) in lists {
@@ -636,7 +353,7 @@ mod escape_model_tests {
         );
         refused_when_read("[escape]\nmodel = \"cr16+cr16\"\n", "twice");
         let c = cfg("[escape]\nmodel = \"cr16 + kubyshkina18+core_powered\"\n");
-        validate(&c).unwrap();
+        c.check().unwrap();
         assert_eq!(
             c.escape.model.components(),
             [
@@ -679,9 +396,9 @@ mod escape_model_tests {
 
     #[test]
     fn bad_escape_and_xuv_values_are_refused() {
-        // The configuration is refused with an error naming `key`.
+        // The configuration is refused when read, with an error naming `key`.
         let refused = |text: &str, key: &str| {
-            let err = validate(&cfg(text)).unwrap_err();
+            let err = parse(text).unwrap_err();
             assert!(
                 matches!(&err, ConfigError::Invalid { key: k, .. } if *k == key),
                 "{err}"
@@ -694,7 +411,7 @@ mod escape_model_tests {
             "[escape]\nxuv = \"jackson12\"\n[host]\nb_minus_v = 2.0\n",
             "b_minus_v",
         );
-        validate(&cfg("[escape]\nxuv = \"tu15_fast\"\n")).unwrap();
+        cfg("[escape]\nxuv = \"tu15_fast\"\n");
         refused(
             "[host]\nluminosity_model = \"bhac15\"\nmass_msun = 0.05\n",
             "mass_msun",
@@ -704,21 +421,12 @@ mod escape_model_tests {
             "age_gyr",
         );
         refused_when_read("[host]\nluminosity_model = \"baraffe\"\n", "baraffe");
-        validate(&cfg(
-            "[host]\nluminosity_model = \"bhac15\"\n[run]\nage_gyr = 5\n",
-        ))
-        .unwrap();
+        cfg("[host]\nluminosity_model = \"bhac15\"\n[run]\nage_gyr = 5\n");
         // Other embedded BHAC15 masses: 1.071 M_sun (Kepler-36) between the 1.0 and 1.1
         // tracks runs to the 1.1 track's end (6.15 Gyr); 1.2 M_sun ends at 4.48 Gyr; 0.3 M_sun
         // (an M dwarf) runs to 10 Gyr.
-        validate(&cfg(
-            "[host]\nluminosity_model = \"bhac15\"\nmass_msun = 1.071\n[run]\nage_gyr = 6\n",
-        ))
-        .unwrap();
-        validate(&cfg(
-            "[host]\nluminosity_model = \"bhac15\"\nmass_msun = 0.3\n[run]\nage_gyr = 9.99\n",
-        ))
-        .unwrap();
+        cfg("[host]\nluminosity_model = \"bhac15\"\nmass_msun = 1.071\n[run]\nage_gyr = 6\n");
+        cfg("[host]\nluminosity_model = \"bhac15\"\nmass_msun = 0.3\n[run]\nage_gyr = 9.99\n");
         refused(
             "[host]\nluminosity_model = \"bhac15\"\nmass_msun = 1.2\n[run]\nage_gyr = 5\n",
             "age_gyr",

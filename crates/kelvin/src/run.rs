@@ -443,7 +443,7 @@ pub fn resume_to_dir(
     let mut cfg =
         Config::from_toml_str(&text, &cfg_path.display().to_string()).map_err(BuildError::from)?;
     cfg.run.out = target.to_path_buf();
-    crate::physics::validate(&cfg).map_err(BuildError::from)?;
+    cfg.required_planet().map_err(BuildError::from)?;
     if staged.replaces_run() && !(cfg.run.overwrite || overwrite) {
         return Err(RunDirError::Exists {
             path: target.to_path_buf(),

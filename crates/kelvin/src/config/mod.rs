@@ -2,6 +2,12 @@
 //! that reproduce CR16. Each section documents its keys through [`Documented`], which is the
 //! single source for `kelvin defaults` and for the unknown-key check.
 
+mod check;
+mod overrides;
+
+pub use check::RequiredPlanet;
+pub use overrides::{set_dotted, split_dotted};
+
 use crate::suggest::nearest;
 use kelvin_api::docs::{Documented, FieldDoc};
 use kelvin_eos::{EosId, Metals};
@@ -74,6 +80,12 @@ pub enum ConfigError {
         name: String,
         /// Every valid preset.
         valid: Vec<String>,
+    },
+    /// A dotted key that is not of the form `section.key`.
+    #[error("`{key}` is not of the form section.key")]
+    NotDotted {
+        /// The key given.
+        key: String,
     },
     /// A value outside its allowed range, or keys that contradict each other.
     #[error("invalid [{section}] {key} = {value}: {reason}")]
@@ -843,11 +855,8 @@ impl Config {
     /// Reads a TOML file, starting from the values of `preset` (e.g. `--preset`; it
     /// replaces the file's own `preset` key) when given.
     pub fn from_file_with_preset(path: &Path, preset: Option<&str>) -> Result<Self, ConfigError> {
-        let text = std::fs::read_to_string(path).map_err(|source| ConfigError::Io {
-            path: path.to_path_buf(),
-            source,
-        })?;
-        Self::from_toml_str_with_preset(&text, &path.display().to_string(), preset)
+        let origin = path.display().to_string();
+        Self::from_table_with_preset(Self::read_table(path)?, &origin, preset)
     }
 
     /// The defaults with the values of preset `name` applied.
@@ -869,10 +878,22 @@ impl Config {
         origin: &str,
         preset_override: Option<&str>,
     ) -> Result<Self, ConfigError> {
-        let mut value: toml::Table = toml::from_str(text).map_err(|e| ConfigError::Parse {
-            origin: origin.into(),
-            message: e.to_string(),
-        })?;
+        Self::from_table_with_preset(parse_table(text, origin)?, origin, preset_override)
+    }
+
+    /// The configuration of a TOML table (a file's, with any overrides set into it by
+    /// [`set_dotted`]): deserialised once and checked ([`Config::check`]).
+    pub fn from_table(table: toml::Table, origin: &str) -> Result<Self, ConfigError> {
+        Self::from_table_with_preset(table, origin, None)
+    }
+
+    /// As [`Config::from_table`], with the preset named by `preset_override` (else by the
+    /// table's top-level `preset` key) applied first.
+    pub fn from_table_with_preset(
+        mut value: toml::Table,
+        origin: &str,
+        preset_override: Option<&str>,
+    ) -> Result<Self, ConfigError> {
         let file_preset = match value.remove("preset") {
             None => None,
             Some(toml::Value::String(s)) => Some(s),
@@ -910,8 +931,26 @@ impl Config {
                 origin: origin.into(),
                 message: e.to_string(),
             })?;
+        cfg.check()?;
         Ok(cfg)
     }
+
+    /// Reads a TOML file as a table (to set overrides into before [`Config::from_table`]).
+    pub fn read_table(path: &Path) -> Result<toml::Table, ConfigError> {
+        let text = std::fs::read_to_string(path).map_err(|source| ConfigError::Io {
+            path: path.to_path_buf(),
+            source,
+        })?;
+        parse_table(&text, &path.display().to_string())
+    }
+}
+
+/// TOML text as a table; `origin` names it in errors.
+fn parse_table(text: &str, origin: &str) -> Result<toml::Table, ConfigError> {
+    toml::from_str(text).map_err(|e| ConfigError::Parse {
+        origin: origin.into(),
+        message: e.to_string(),
+    })
 }
 
 /// Refuses sections and keys that no struct declares, naming the nearest valid one; every
