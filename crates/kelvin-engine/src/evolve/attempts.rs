@@ -1,0 +1,97 @@
+//! The attempts of a run: a default start that the evolution cannot follow is replaced by a
+//! colder one (cooler restarts), and the kept attempt's events and final checkpoint are
+//! passed on.
+
+use super::evolution::{evolve_from, AttemptId, Plan, Start};
+use super::history::Event;
+use super::inputs::Prepared;
+use super::observer::{replay, Observer, Tape};
+use super::start::{next_cooler_start, COOLER_RESTARTS};
+use super::stop::{RunSummary, StopReason};
+use crate::checkpoint::Checkpoint;
+use crate::error::EngineError;
+use crate::planet::InitialState;
+use std::time::Instant;
+
+/// Runs attempts from `start` until one is kept. `events` are those the running attempt has
+/// already produced (a resumed one).
+///
+/// Cooler restarts (default initial state): the hottest bound envelope is only CR16's choice
+/// of a start (§2.1), and radii at late ages forget the initial entropy. A start that the
+/// evolution cannot follow — very thin envelopes blown up by the heat of the core within
+/// years, ending as a numerical failure or an unbound envelope — is replaced by the static
+/// envelope `COOLER_RESTART_STEP_KB` colder, up to `COOLER_RESTARTS` times. With mass loss
+/// the unbound stop is physics (boil-off) and is kept; only a numerical failure is restarted
+/// (thin envelopes at low irradiation, where mass loss is negligible, blown up by the core's
+/// heat within years of the hot start).
+#[allow(clippy::too_many_arguments)]
+pub(super) fn run_attempts(
+    prep: &Prepared<'_>,
+    mut attempt: AttemptId,
+    mut start: Start,
+    mut events: Vec<Event>,
+    observer: &mut dyn Observer,
+    every_steps: usize,
+    t0: Instant,
+) -> Result<RunSummary, EngineError> {
+    let run = &prep.run;
+    let with_mass_loss = run.spec.mass_loss && run.phys.escape.is_some();
+    let restart_cooler = matches!(run.spec.initial, InitialState::Default);
+    if !restart_cooler {
+        replay(&events, observer);
+        if every_steps == 0 {
+            events = Vec::new();
+        }
+    }
+    loop {
+        let mut tape = Tape {
+            inner: &mut *observer,
+            hold: restart_cooler,
+            record: every_steps > 0,
+            events: std::mem::take(&mut events),
+        };
+        let plan = Plan {
+            every_steps,
+            attempt,
+        };
+        let (summary, final_state) = evolve_from(run, start, &mut tape, &plan, t0)?;
+        if restart_cooler {
+            let failed = match summary.stop {
+                StopReason::NumericalFailure { .. } => true,
+                StopReason::EnvelopeUnbound { .. } => !with_mass_loss,
+                _ => false,
+            };
+            let next = if failed && attempt.restarts < COOLER_RESTARTS {
+                next_cooler_start(
+                    &prep.setup(),
+                    attempt.s_kb,
+                    prep.s_floor,
+                    prep.r_max_evolution_cm,
+                )
+            } else {
+                None
+            };
+            if let Some((s_next, sm_next)) = next {
+                attempt = AttemptId {
+                    restarts: attempt.restarts + 1,
+                    s_kb: s_next,
+                };
+                start = Start::Fresh(Box::new(sm_next));
+                continue;
+            }
+            replay(&tape.events, tape.inner);
+        }
+        if let Some(state) = final_state {
+            let ck = Checkpoint::new(
+                run,
+                &plan,
+                state,
+                tape.events,
+                summary.wall_time_s,
+                Some(&summary.stop),
+            );
+            tape.inner.on_checkpoint(&ck);
+        }
+        return Ok(summary);
+    }
+}

@@ -1,0 +1,147 @@
+//! How a run ends: its stop reasons and its summary.
+
+use super::history::HistoryRow;
+use crate::model::Model;
+use serde::{Deserialize, Serialize};
+
+/// Why the envelope is called unbound.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[serde(rename_all = "snake_case")]
+#[non_exhaustive]
+pub enum UnboundReason {
+    /// No bound static envelope at the requested initial state.
+    NoStaticModel,
+    /// The τ = 2/3 radius exceeded the Hill-radius limit.
+    BeyondHillRadius,
+    /// The escape model reported Roche-lobe overflow (R_EUV ≥ R_Hill).
+    RocheLobeOverflow,
+    /// The τ = 2/3 radius exceeded `unbound_bondi_fraction` of the Bondi radius at T_eq: the
+    /// envelope has inflated into the boil-off regime (Owen & Wu 2016), where it is not
+    /// hydrostatic.
+    BeyondBondiRadius,
+    /// No bound static envelope at any entropy of the initial-model search: the numbers the
+    /// search was held to.
+    NoBoundStart(Box<NoStartNumbers>),
+}
+
+/// The limits a search for a bound initial model was held to, and what it found.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+pub struct NoStartNumbers {
+    /// Largest τ = 2/3 radius accepted as bound [R⊕]: min(unbound_hill_fraction R_Hill,
+    /// unbound_bondi_fraction R_Bondi).
+    pub r_limit_rearth: f64,
+    /// Bondi radius at T_eq [R⊕].
+    pub r_bondi_rearth: f64,
+    /// Hill radius [R⊕].
+    pub r_hill_rearth: f64,
+    /// Core radius [R⊕].
+    pub r_core_rearth: f64,
+    /// Equilibrium temperature [K].
+    pub t_eq_k: f64,
+    /// Entropy range searched [k_B/baryon].
+    pub s_range_kb: (f64, f64),
+    /// The smallest static envelope found beyond the limit: (entropy [k_B/baryon], τ = 2/3
+    /// radius [R⊕]); `None` when no static envelope exists at all in the range.
+    pub smallest_static_beyond_limit: Option<(f64, f64)>,
+}
+
+/// Why a run ended.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[serde(rename_all = "snake_case", tag = "kind")]
+#[non_exhaustive]
+pub enum StopReason {
+    /// The requested age was reached.
+    MaxAge,
+    /// f_env fell below `strip_f_env`: the planet is a bare core from this age on.
+    EnvelopeStripped {
+        /// Age at which the threshold was reached [yr].
+        age_yr: f64,
+    },
+    /// The envelope is not bound.
+    EnvelopeUnbound {
+        /// Age [yr].
+        age_yr: f64,
+        /// Why.
+        reason: UnboundReason,
+    },
+    /// The structure reached the edge of a microphysics component's domain (e.g. the
+    /// SCvH95 hydrogen table ends at log P = 11.4 on its log T ≤ 3.54 isotherms, so a cold
+    /// adiabat at P > 0.25 Mbar and T < 4200 K has no EOS), and smaller time steps did not
+    /// avoid it. Not a solver failure: the physics given cannot describe the next state.
+    /// At age 0 it means the initial-model search found no bound envelope while some of its
+    /// trial envelopes at the planet's irradiation left a table (whether a bound envelope
+    /// exists is then undetermined with these tables).
+    OutsideMicrophysicsDomain {
+        /// Age of the last accepted model [yr].
+        age_yr: f64,
+        /// The component's error at the first failed attempt.
+        detail: String,
+    },
+    /// The retry budget was exhausted.
+    NumericalFailure {
+        /// Age of the last accepted model [yr].
+        age_yr: f64,
+        /// Time step of the last attempt [yr].
+        dt_yr: f64,
+        /// What failed in the last attempt.
+        reason: String,
+    },
+    /// The step limit `max_steps` was reached.
+    MaxSteps,
+}
+
+impl StopReason {
+    /// A short label (`max_age`, `envelope_stripped`, …) for tables.
+    pub fn label(&self) -> &'static str {
+        match self {
+            Self::MaxAge => "max_age",
+            Self::EnvelopeStripped { .. } => "envelope_stripped",
+            Self::EnvelopeUnbound { .. } => "envelope_unbound",
+            Self::OutsideMicrophysicsDomain { .. } => "outside_microphysics_domain",
+            Self::NumericalFailure { .. } => "numerical_failure",
+            Self::MaxSteps => "max_steps",
+        }
+    }
+}
+
+/// What a run did.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+pub struct RunSummary {
+    /// Why it stopped.
+    pub stop: StopReason,
+    /// Accepted steps.
+    pub steps: usize,
+    /// Retries and redos.
+    pub retries: usize,
+    /// Newton iterations over all attempts.
+    pub newton_iterations: usize,
+    /// Mass lost ∫Ṁ dt [g].
+    pub mass_lost_g: f64,
+    /// Entropy of the initial model [k_B/baryon].
+    pub initial_entropy_kb: f64,
+    /// The last row (the initial model's row when no step was taken); `None` if no model
+    /// exists (no bound initial model).
+    pub final_row: Option<HistoryRow>,
+    /// Wall time [s].
+    pub wall_time_s: f64,
+    /// The last accepted model (for restarts and failure diagnosis).
+    #[serde(skip)]
+    pub final_model: Option<Model>,
+}
+
+impl RunSummary {
+    /// The summary of a run that found no initial model.
+    pub(super) fn not_started(stop: StopReason, wall_time_s: f64) -> Self {
+        Self {
+            stop,
+            steps: 0,
+            retries: 0,
+            newton_iterations: 0,
+            mass_lost_g: 0.0,
+            initial_entropy_kb: f64::NAN,
+            final_row: None,
+            wall_time_s,
+            final_model: None,
+        }
+    }
+}
