@@ -2,13 +2,12 @@
 //! colder one (cooler restarts), and the kept attempt's events and final checkpoint are
 //! passed on.
 
-use super::evolution::{evolve_from, AttemptId, Plan, Start};
+use super::evolution::{AttemptId, Evolution, Plan, Start};
 use super::history::Event;
 use super::inputs::Prepared;
 use super::observer::{replay, Observer, Tape};
 use super::start::{next_cooler_start, COOLER_RESTARTS};
 use super::stop::{RunSummary, StopReason};
-use crate::checkpoint::Checkpoint;
 use crate::error::EngineError;
 use crate::planet::InitialState;
 use std::time::Instant;
@@ -24,7 +23,6 @@ use std::time::Instant;
 /// the unbound stop is physics (boil-off) and is kept; only a numerical failure is restarted
 /// (thin envelopes at low irradiation, where mass loss is negligible, blown up by the core's
 /// heat within years of the hot start).
-#[allow(clippy::too_many_arguments)]
 pub(super) fn run_attempts(
     prep: &Prepared<'_>,
     mut attempt: AttemptId,
@@ -54,9 +52,11 @@ pub(super) fn run_attempts(
             every_steps,
             attempt,
         };
-        let (summary, final_state) = evolve_from(run, start, &mut tape, &plan, t0)?;
+        let mut evolution = Evolution::new(run, start, &mut tape)?;
+        let stop = evolution.run_to_stop(&mut tape, &plan, t0)?;
+        let wall_time_s = t0.elapsed().as_secs_f64();
         if restart_cooler {
-            let failed = match summary.stop {
+            let failed = match stop {
                 StopReason::NumericalFailure { .. } => true,
                 StopReason::EnvelopeUnbound { .. } => !with_mass_loss,
                 _ => false,
@@ -81,17 +81,11 @@ pub(super) fn run_attempts(
             }
             replay(&tape.events, tape.inner);
         }
-        if let Some(state) = final_state {
-            let ck = Checkpoint::new(
-                run,
-                &plan,
-                state,
-                tape.events,
-                summary.wall_time_s,
-                Some(&summary.stop),
-            );
+        // The final checkpoint (complete, with the stop).
+        if every_steps > 0 {
+            let ck = evolution.checkpoint(&plan, tape.events, wall_time_s, Some(&stop));
             tape.inner.on_checkpoint(&ck);
         }
-        return Ok(summary);
+        return Ok(evolution.finish(stop, attempt.s_kb, wall_time_s));
     }
 }

@@ -1,26 +1,27 @@
-//! The evolution loop of one attempt: from its start (a static model or a saved state)
-//! through accepted steps, with retries and redos, to a stop.
+//! The evolution of one attempt: an [`Evolution`] owns the loop state from its start (a
+//! static model or a saved state) and takes accepted steps, with retries and redos, until a
+//! stop.
 
-use super::history::{make_row, total_energy, StepStats};
+use super::history::{make_row, total_energy, Event, StepStats};
 use super::inputs::Run;
 use super::massloss::{
-    rate_at_age, step_mean_rate, trend_slope, STRIP_ENDGAME_AGE_FRACTION, STRIP_ENDGAME_F_ENV_MAX,
-    STRIP_EXTRAPOLATION_AGE_FRACTION,
+    rate_at_start, strip_within_step, StepRate, STRIP_EXTRAPOLATION_AGE_FRACTION,
 };
 use super::observer::{emit, Observer, Tape};
 use super::orbit::{bondi_radius_cm, f_bol, f_xuv};
 use super::state::LoopState;
 use super::step::attempt_step;
 use super::stop::{RunSummary, StopReason, UnboundReason};
-use super::timestep::{DT_MIN_AGE_FRACTION, REDO_INSENSITIVE_FRACTION};
+use super::timestep::{self, DT_MIN_AGE_FRACTION, REDO_INSENSITIVE_FRACTION};
 use crate::checkpoint::Checkpoint;
 use crate::controls::TimeIntegrator;
 use crate::error::{EngineError, PhysicsError};
 use crate::initial::StaticModel;
 use crate::model::Model;
-use crate::physics::{EscapeInput, EscapeRate, EscapeRegime};
+use crate::physics::{EscapeRate, EscapeRegime};
 use crate::solver::{NewtonSettings, System};
 use kelvin_api::constants::YEAR_S;
+use std::ops::ControlFlow;
 use std::time::Instant;
 
 /// Which attempt of the cooler-restart loop runs: restarts before it and its start entropy.
@@ -49,6 +50,397 @@ pub(crate) struct Plan {
 /// A run whose retries are exhausted within this many accepted steps of a
 /// microphysics-domain failure stops as [`StopReason::OutsideMicrophysicsDomain`].
 const DOMAIN_MEMORY_STEPS: usize = 20;
+
+/// One attempt of a run in progress: its loop state and what its steps reuse.
+pub(super) struct Evolution<'r> {
+    run: &'r Run<'r>,
+    settings: NewtonSettings,
+    /// Mass loss asked for and an escape model given.
+    mass_loss_on: bool,
+    state: LoopState,
+    /// The system of the step before, whose vectors the next step's first assembly refills.
+    spare_sys: Option<System>,
+}
+
+/// The attempts at one step: the accepted one (or why the last failed) and their cost.
+struct Tried {
+    /// The accepted attempt (without its iteration count), or the last failure.
+    outcome: Result<(Model, System, f64, f64, Vec<f64>), String>,
+    /// The mass-loss rate of the last attempt.
+    rate: EscapeRate,
+    /// Newton iterations of all attempts.
+    iterations: usize,
+    /// Retries and redos.
+    retries: usize,
+    /// The first microphysics-domain failure of the step, if any.
+    domain_failure: Option<String>,
+}
+
+impl<'r> Evolution<'r> {
+    /// The attempt at its start; a fresh one emits its row (model 0).
+    pub(super) fn new(
+        run: &'r Run<'r>,
+        start: Start,
+        observer: &mut dyn Observer,
+    ) -> Result<Self, EngineError> {
+        let c = run.controls;
+        let state = match start {
+            Start::Fresh(sm) => initial_state(run, *sm, observer)?,
+            Start::Resumed(state) => *state,
+        };
+        Ok(Self {
+            run,
+            settings: NewtonSettings {
+                max_iterations: c.newton_max_iterations,
+                tol_correction: c.newton_tol_correction,
+                tol_residual: c.newton_tol_residual,
+                max_dln: c.newton_max_dln,
+            },
+            mass_loss_on: run.spec.mass_loss && run.phys.escape.is_some(),
+            state,
+            spare_sys: None,
+        })
+    }
+
+    /// Steps to a stop, handing `tape`'s observer a checkpoint every `plan.every_steps`
+    /// accepted steps (0 = none).
+    pub(super) fn run_to_stop(
+        &mut self,
+        tape: &mut Tape<'_>,
+        plan: &Plan,
+        t0: Instant,
+    ) -> Result<StopReason, EngineError> {
+        loop {
+            if let Some(stop) = self.step(tape)? {
+                return Ok(stop);
+            }
+            if plan.every_steps > 0 && self.state.steps.is_multiple_of(plan.every_steps) {
+                let ck =
+                    self.checkpoint(plan, tape.events.clone(), t0.elapsed().as_secs_f64(), None);
+                tape.inner.on_checkpoint(&ck);
+            }
+        }
+    }
+
+    /// One step: the stops before it, Δt's limits, Ṁ, the attempts (retried and redone at
+    /// smaller Δt), the accepted model's row, and the stops after it. `Some` is the stop
+    /// that ends the attempt (the state then holds what the stop accounts for, e.g. the
+    /// mass stripped).
+    pub(super) fn step(
+        &mut self,
+        observer: &mut dyn Observer,
+    ) -> Result<Option<StopReason>, EngineError> {
+        let run = self.run;
+        let c = run.controls;
+        let st = &mut self.state;
+        if st.model.age_s >= run.max_age_s * (1.0 - 1e-12) {
+            return Ok(Some(StopReason::MaxAge));
+        }
+        if st.steps >= c.max_steps {
+            return Ok(Some(StopReason::MaxSteps));
+        }
+        st.dt = timestep::limit_at_start(c, st.model.age_s, st.dt);
+        let rate = match rate_at_start(run, st, self.mass_loss_on)? {
+            ControlFlow::Continue(rate) => rate,
+            ControlFlow::Break(stop) => return Ok(Some(stop)),
+        };
+        if let Some(stop) = strip_within_step(run, st, &rate)? {
+            return Ok(Some(stop));
+        }
+        st.dt = timestep::limit_to_ages(c, st.model.age_s, run.max_age_s, self.mass_loss_on, st.dt);
+        let tried = self.attempts(&rate)?;
+        self.state.total_iters += tried.iterations;
+        match tried.outcome {
+            Ok(accepted) => {
+                self.accept(
+                    observer,
+                    &rate,
+                    tried.rate,
+                    accepted,
+                    tried.iterations,
+                    tried.retries,
+                )?;
+                Ok(self.stop_after_step())
+            }
+            Err(reason) => Ok(Some(self.failed(&rate, tried.domain_failure, reason))),
+        }
+    }
+
+    /// A checkpoint of the attempt as it stands, with the events so far.
+    pub(super) fn checkpoint(
+        &self,
+        plan: &Plan,
+        events: Vec<Event>,
+        wall_time_s: f64,
+        stop: Option<&StopReason>,
+    ) -> Checkpoint {
+        Checkpoint::new(
+            self.run,
+            plan,
+            self.state.clone(),
+            events,
+            wall_time_s,
+            stop,
+        )
+    }
+
+    /// The summary of the attempt, ended by `stop`.
+    pub(super) fn finish(
+        self,
+        stop: StopReason,
+        initial_entropy_kb: f64,
+        wall_time_s: f64,
+    ) -> RunSummary {
+        self.state
+            .into_summary(stop, initial_entropy_kb, wall_time_s)
+    }
+
+    /// Attempts the step at Δt, retrying with a smaller Δt after a failure and redoing it
+    /// after too large a change.
+    fn attempts(&mut self, start_rate: &StepRate) -> Result<Tried, EngineError> {
+        let run = self.run;
+        let c = run.controls;
+        let st = &mut self.state;
+        // Attempt the step, retrying with smaller dt.
+        // The mass-loss rate of the last attempt: the step-mean rate at its Δt.
+        let mut rate;
+        let mut retries_here = 0usize;
+        let mut iters_here = 0usize;
+        // The first microphysics-domain failure of this step, if any.
+        let mut domain_failure: Option<String> = None;
+        // Δt and change ratio of the last redo of this step.
+        let mut last_redo: Option<(f64, f64)> = None;
+        // Whether the attempts of this step start Newton from the extrapolated state (or,
+        // with mass removal, from the remapped one); off after an attempt with it failed.
+        let mut use_predictor = st.previous.is_some();
+        let outcome = loop {
+            rate = EscapeRate {
+                mdot_g_s: start_rate.mean(run.phys, &run.orbit, st.dt)?,
+                ..start_rate.now
+            };
+            let res = attempt_step(
+                run,
+                &st.model,
+                (&st.s_prev, &st.ds_prev),
+                st.previous.as_ref(),
+                &st.sys,
+                st.dt,
+                rate,
+                &run.spec.composition,
+                &self.settings,
+                use_predictor,
+                self.spare_sys.take(),
+            );
+            match res {
+                Ok((trial, trial_sys, it, dm_removed, ratio, s_before)) => {
+                    iters_here += it;
+                    // A change that did not shrink when Δt was cut (to under half) is not a
+                    // time-discretisation error (e.g. the response of the outer layers to the
+                    // mass removed, or remeshing): accept it instead of redoing further.
+                    let insensitive = last_redo.is_some_and(|(dt_r, ratio_r): (f64, f64)| {
+                        st.dt < 0.5 * dt_r && ratio > REDO_INSENSITIVE_FRACTION * ratio_r
+                    });
+                    if ratio > c.dt_redo_ratio && st.dt > 1e-6 * YEAR_S && !insensitive {
+                        last_redo = Some((st.dt, ratio));
+                        retries_here += 1;
+                        st.total_retries += 1;
+                        st.dt *= (0.8 / ratio).max(0.1);
+                        if retries_here > c.max_retries_per_step
+                            || st.total_retries > c.max_retries_total
+                        {
+                            break Err(format!("redo budget exhausted (change ratio {ratio:.3})"));
+                        }
+                        self.spare_sys = Some(trial_sys);
+                        continue;
+                    }
+                    break Ok((trial, trial_sys, dm_removed, ratio, s_before));
+                }
+                Err(fail) => {
+                    if fail.domain {
+                        if domain_failure.is_none() {
+                            domain_failure = Some(fail.msg.clone());
+                        }
+                        st.last_domain_failure = Some((st.steps, fail.msg.clone()));
+                    }
+                    let msg = fail.msg;
+                    iters_here += c.newton_max_iterations;
+                    if use_predictor {
+                        // Try the same Δt once more from the unextrapolated state (the
+                        // extrapolation may leave a table or Newton's basin).
+                        use_predictor = false;
+                        continue;
+                    }
+                    retries_here += 1;
+                    st.total_retries += 1;
+                    if retries_here > c.max_retries_per_step
+                        || st.total_retries > c.max_retries_total
+                        || st.dt < DT_MIN_AGE_FRACTION * st.model.age_s
+                    {
+                        break Err(msg);
+                    }
+                    st.dt *= c.dt_retry_factor;
+                }
+            }
+        };
+        Ok(Tried {
+            outcome,
+            rate,
+            iterations: iters_here,
+            retries: retries_here,
+            domain_failure,
+        })
+    }
+
+    /// Takes the accepted attempt as the new state (applied rate `rate`, `iterations` and
+    /// `retries` of its step), emits its row and sets the next Δt.
+    fn accept(
+        &mut self,
+        observer: &mut dyn Observer,
+        start_rate: &StepRate,
+        rate: EscapeRate,
+        (trial, trial_sys, dm_removed, ratio, s_before): (Model, System, f64, f64, Vec<f64>),
+        iterations: usize,
+        retries: usize,
+    ) -> Result<(), EngineError> {
+        let run = self.run;
+        let c = run.controls;
+        let st = &mut self.state;
+        st.prev_rate = Some((start_rate.now.mdot_g_s, st.model.age_s));
+        st.prev_slope = start_rate.raw_slope;
+        let out_before = st.model.l[0] - stats_l_radio(run, &st.model)?;
+        let l_before = st.model.l[0];
+        st.previous = Some((std::mem::replace(&mut st.model, trial), st.dt));
+        self.spare_sys = Some(std::mem::replace(&mut st.sys, trial_sys));
+        st.s_prev = st.sys.zones.iter().map(|z| z.s).collect();
+        st.ds_prev = st
+            .s_prev
+            .iter()
+            .zip(&s_before)
+            .map(|(s, s0)| s - s0)
+            .collect();
+        st.mass_lost += dm_removed;
+        st.steps += 1;
+        // The step's energy loss in the integrator's order: end-of-step luminosities for
+        // backward Euler, the trapezoid for BDF2.
+        let out_now = st.model.l[0] - stats_l_radio(run, &st.model)?;
+        let dt = st.dt;
+        match c.time_integrator {
+            TimeIntegrator::BackwardEuler => {
+                st.e_out += out_now * dt;
+                st.e_scale += st.model.l[0].abs() * dt;
+            }
+            TimeIntegrator::Bdf2 => {
+                st.e_out += 0.5 * (out_now + out_before) * dt;
+                st.e_scale += 0.5 * (st.model.l[0].abs() + l_before.abs()) * dt;
+            }
+        }
+        let stats = StepStats {
+            mdot: rate,
+            f_xuv: start_rate.f_xuv,
+            f_bol: f_bol(run.phys, &run.orbit, st.model.age_s)?,
+            l_radio: stats_l_radio(run, &st.model)?,
+            iterations,
+            retries,
+        };
+        let e_now = total_energy(&st.model, &st.sys, run.cv_mcore);
+        let rel = if st.e_scale > 0.0 {
+            (e_now - st.e0 + st.e_out) / st.e_scale
+        } else {
+            0.0
+        };
+        let row = make_row(
+            run,
+            &st.model,
+            &st.sys,
+            st.steps,
+            dt,
+            &stats,
+            st.mass_lost,
+            e_now,
+            rel,
+        );
+        emit(observer, c, &row, &st.model, &st.sys);
+        st.last_row = row;
+        // Next dt.
+        st.dt *= timestep::growth(c, ratio);
+        Ok(())
+    }
+
+    /// The stops after an accepted step: a stripped envelope, or one beyond the Hill- or
+    /// Bondi-radius limit.
+    fn stop_after_step(&self) -> Option<StopReason> {
+        let c = self.run.controls;
+        let model = &self.state.model;
+        let sys = &self.state.sys;
+        let f_env = model.m_env_g() / model.m_total_g();
+        if f_env < c.strip_f_env {
+            return Some(StopReason::EnvelopeStripped {
+                age_yr: model.age_s / YEAR_S,
+            });
+        }
+        if sys.boundary.r_photo_cm > c.unbound_hill_fraction * self.run.orbit.r_hill_cm {
+            return Some(StopReason::EnvelopeUnbound {
+                age_yr: model.age_s / YEAR_S,
+                reason: UnboundReason::BeyondHillRadius,
+            });
+        }
+        let r_bondi = bondi_radius_cm(model.m_total_g(), sys.boundary.t_eq_k);
+        if sys.boundary.r_photo_cm > c.unbound_bondi_fraction * r_bondi {
+            return Some(StopReason::EnvelopeUnbound {
+                age_yr: model.age_s / YEAR_S,
+                reason: UnboundReason::BeyondBondiRadius,
+            });
+        }
+        None
+    }
+
+    /// The stop of a step whose attempts all failed (the last with `reason`; the first
+    /// microphysics-domain failure of the step, if any, was `domain_failure`).
+    fn failed(
+        &mut self,
+        rate: &StepRate,
+        domain_failure: Option<String>,
+        reason: String,
+    ) -> StopReason {
+        let c = self.run.controls;
+        let st = &mut self.state;
+        let model = &st.model;
+        let rate_now = rate.now;
+        // Classify the failure (ENGINE decisions: every stop carries a reason).
+        // 1. An envelope that the current Ṁ removes within a small fraction of the
+        //    age is stripped: the step failed on the last wisp of gas.
+        if rate_now.mdot_g_s > 0.0 {
+            let m_p = model.m_total_g();
+            let dm_needed = (model.m_env_g() - c.strip_f_env * m_p) / (1.0 - c.strip_f_env);
+            let t_strip = dm_needed.max(0.0) / rate_now.mdot_g_s;
+            if t_strip < STRIP_EXTRAPOLATION_AGE_FRACTION * model.age_s {
+                st.mass_lost += dm_needed.max(0.0);
+                return StopReason::EnvelopeStripped {
+                    age_yr: (model.age_s + t_strip) / YEAR_S,
+                };
+            }
+        }
+        // 2. The structure left the domain of a microphysics table in this step, or
+        //    in one of the last DOMAIN_MEMORY_STEPS steps (which then only went on
+        //    at ever smaller Δt along the table's edge).
+        let recent = st
+            .last_domain_failure
+            .as_ref()
+            .filter(|(at, _)| st.steps.saturating_sub(*at) <= DOMAIN_MEMORY_STEPS)
+            .map(|(_, m)| m.clone());
+        if let Some(detail) = domain_failure.or(recent) {
+            return StopReason::OutsideMicrophysicsDomain {
+                age_yr: model.age_s / YEAR_S,
+                detail,
+            };
+        }
+        StopReason::NumericalFailure {
+            age_yr: model.age_s / YEAR_S,
+            dt_yr: st.dt / YEAR_S,
+            reason,
+        }
+    }
+}
 
 /// The initial state of the loop at a static model; emits its row (model 0).
 fn initial_state(
@@ -96,409 +488,6 @@ fn initial_state(
         prev_slope: 0.0,
         last_domain_failure: None,
     })
-}
-
-/// One attempt: the loop from `start` to a stop. Returns the summary and, with checkpoints
-/// on, the final loop state.
-#[allow(clippy::too_many_lines)]
-pub(super) fn evolve_from(
-    run: &Run<'_>,
-    start: Start,
-    tape: &mut Tape<'_>,
-    plan: &Plan,
-    t0: Instant,
-) -> Result<(RunSummary, Option<LoopState>), EngineError> {
-    let phys = run.phys;
-    let c = run.controls;
-    let comp = run.spec.composition;
-    let state = match start {
-        Start::Fresh(sm) => initial_state(run, *sm, tape)?,
-        Start::Resumed(state) => *state,
-    };
-    let LoopState {
-        mut model,
-        mut sys,
-        mut s_prev,
-        mut ds_prev,
-        mut previous,
-        mut dt,
-        mut steps,
-        mut total_retries,
-        mut total_iters,
-        mut mass_lost,
-        e0,
-        mut e_out,
-        mut e_scale,
-        mut last_row,
-        mut prev_rate,
-        mut prev_slope,
-        mut last_domain_failure,
-    } = state;
-    let settings = NewtonSettings {
-        max_iterations: c.newton_max_iterations,
-        tol_correction: c.newton_tol_correction,
-        tol_residual: c.newton_tol_residual,
-        max_dln: c.newton_max_dln,
-    };
-    let mass_loss_on = run.spec.mass_loss && phys.escape.is_some();
-    // The system of the step before, whose vectors the next step's first assembly refills.
-    let mut spare_sys: Option<System> = None;
-    // The loop state as it stands (cloned: only when a checkpoint is taken).
-    macro_rules! snapshot {
-        () => {
-            LoopState {
-                model: model.clone(),
-                sys: sys.clone(),
-                s_prev: s_prev.clone(),
-                ds_prev: ds_prev.clone(),
-                previous: previous.clone(),
-                dt,
-                steps,
-                total_retries,
-                total_iters,
-                mass_lost,
-                e0,
-                e_out,
-                e_scale,
-                last_row: last_row.clone(),
-                prev_rate,
-                prev_slope,
-                last_domain_failure: last_domain_failure.clone(),
-            }
-        };
-    }
-    let stop = loop {
-        if model.age_s >= run.max_age_s * (1.0 - 1e-12) {
-            break StopReason::MaxAge;
-        }
-        if steps >= c.max_steps {
-            break StopReason::MaxSteps;
-        }
-        // dt limits.
-        let dt_cap = (c.dt_max_age_fraction * model.age_s).max(c.dt_initial_yr * YEAR_S);
-        dt = dt.min(c.dt_max_yr * YEAR_S).min(dt_cap);
-        // Mass-loss rate from the current state (explicit in the step).
-        let mut rate = EscapeRate {
-            mdot_g_s: 0.0,
-            regime: EscapeRegime::None,
-        };
-        let fx = f_xuv(phys, &run.orbit, model.age_s)?;
-        // The escape model's input at the start of the step (the state Ṁ is explicit in).
-        let mut escape_input: Option<EscapeInput> = None;
-        if mass_loss_on && model.age_s >= c.mass_loss_start_yr * YEAR_S * (1.0 - 1e-12) {
-            if let Some(esc) = &phys.escape {
-                let b = &sys.boundary;
-                let input = EscapeInput {
-                    age_s: model.age_s,
-                    m_p_g: model.m_total_g(),
-                    r_visible_cm: b.r_visible_cm,
-                    p_visible: b.p_visible,
-                    t_visible_k: b.t_visible_k,
-                    r_photo_cm: b.r_photo_cm,
-                    f_xuv_erg_cm2_s: fx,
-                    a_cm: run.orbit.a_cm,
-                    m_star_g: phys.host.mass_g(),
-                    l_int_erg_s: model.l[0],
-                    t_eq_k: b.t_eq_k,
-                };
-                escape_input = Some(input);
-                rate = match esc.rate(&input) {
-                    Ok(r) => r,
-                    Err(PhysicsError::RocheLobeOverflow { .. }) => {
-                        break StopReason::EnvelopeUnbound {
-                            age_yr: model.age_s / YEAR_S,
-                            reason: UnboundReason::RocheLobeOverflow,
-                        };
-                    }
-                    Err(e) => return Err(e.into()),
-                };
-                if !(rate.mdot_g_s.is_finite() && rate.mdot_g_s >= 0.0) {
-                    return Err(PhysicsError::BadValue {
-                        component: esc.id(),
-                        what: "mass-loss rate",
-                        value: rate.mdot_g_s,
-                    }
-                    .into());
-                }
-            }
-        }
-        let m_env = model.m_env_g();
-        // Ṁ's change from the planet's state over the last step, at fixed forcing: the rate
-        // of this state at the previous step's age and XUV flux minus that step's rate.
-        let raw_slope = match (prev_rate, escape_input) {
-            (Some((m_old, age_old)), Some(input)) if rate.mdot_g_s > 0.0 && m_old > 0.0 => {
-                let m_then = rate_at_age(phys, &run.orbit, &input, age_old)?;
-                (m_then - m_old) / (model.age_s - age_old).max(1.0)
-            }
-            _ => 0.0,
-        };
-        let slope = trend_slope(raw_slope, prev_slope);
-        let rate_now = rate;
-        let mean_rate = |dt: f64| -> Result<f64, PhysicsError> {
-            match escape_input {
-                Some(input) if rate_now.mdot_g_s > 0.0 => {
-                    step_mean_rate(phys, &run.orbit, &input, rate_now.mdot_g_s, slope, dt)
-                }
-                _ => Ok(rate_now.mdot_g_s),
-            }
-        };
-        if rate.mdot_g_s > 0.0 {
-            dt = dt.min(c.dt_target_dm_env * m_env / rate.mdot_g_s);
-            // Stripping within this step?
-            let m_p = model.m_total_g();
-            let dm_needed = (m_env - c.strip_f_env * m_p) / (1.0 - c.strip_f_env);
-            // The last wisp: a thin envelope that Ṁ removes within
-            // STRIP_ENDGAME_AGE_FRACTION of the age is stripped at the age its mean rate
-            // gives, instead of in ever smaller steps of `dt_target_dm_env` of what is left.
-            let t_left = dm_needed / rate.mdot_g_s;
-            if m_env < STRIP_ENDGAME_F_ENV_MAX * m_p
-                && t_left < STRIP_ENDGAME_AGE_FRACTION * model.age_s
-            {
-                let mdot_eff = mean_rate(t_left)?;
-                mass_lost += dm_needed;
-                break StopReason::EnvelopeStripped {
-                    age_yr: (model.age_s + dm_needed / mdot_eff) / YEAR_S,
-                };
-            }
-            let mdot_eff = mean_rate(dt)?;
-            if mdot_eff * dt >= dm_needed {
-                let t_strip = dm_needed / mdot_eff;
-                mass_lost += dm_needed;
-                break StopReason::EnvelopeStripped {
-                    age_yr: (model.age_s + t_strip) / YEAR_S,
-                };
-            }
-        }
-        // A step does not cross the age at which mass loss starts: the explicit Ṁ of the
-        // first mass-loss step is then taken at that age, whatever the step control.
-        let t_ml = c.mass_loss_start_yr * YEAR_S;
-        if mass_loss_on && model.age_s < t_ml * (1.0 - 1e-12) && model.age_s + dt > t_ml {
-            dt = t_ml - model.age_s;
-        }
-        // Not beyond the requested age.
-        let remaining = run.max_age_s - model.age_s;
-        if dt > remaining {
-            dt = remaining;
-        }
-        // Attempt the step, retrying with smaller dt.
-        let mut retries_here = 0usize;
-        let mut iters_here = 0usize;
-        // The first microphysics-domain failure of this step, if any.
-        let mut domain_failure: Option<String> = None;
-        // Δt and change ratio of the last redo of this step.
-        let mut last_redo: Option<(f64, f64)> = None;
-        // Whether the attempts of this step start Newton from the extrapolated state (or,
-        // with mass removal, from the remapped one); off after an attempt with it failed.
-        let mut use_predictor = previous.is_some();
-        let outcome = loop {
-            rate = EscapeRate {
-                mdot_g_s: mean_rate(dt)?,
-                ..rate_now
-            };
-            let res = attempt_step(
-                run,
-                &model,
-                (&s_prev, &ds_prev),
-                previous.as_ref(),
-                &sys,
-                dt,
-                rate,
-                &comp,
-                &settings,
-                use_predictor,
-                spare_sys.take(),
-            );
-            match res {
-                Ok((trial, trial_sys, it, dm_removed, ratio, s_before)) => {
-                    iters_here += it;
-                    // A change that did not shrink when Δt was cut (to under half) is not a
-                    // time-discretisation error (e.g. the response of the outer layers to the
-                    // mass removed, or remeshing): accept it instead of redoing further.
-                    let insensitive = last_redo.is_some_and(|(dt_r, ratio_r): (f64, f64)| {
-                        dt < 0.5 * dt_r && ratio > REDO_INSENSITIVE_FRACTION * ratio_r
-                    });
-                    if ratio > c.dt_redo_ratio && dt > 1e-6 * YEAR_S && !insensitive {
-                        last_redo = Some((dt, ratio));
-                        retries_here += 1;
-                        total_retries += 1;
-                        dt *= (0.8 / ratio).max(0.1);
-                        if retries_here > c.max_retries_per_step
-                            || total_retries > c.max_retries_total
-                        {
-                            break Err(format!("redo budget exhausted (change ratio {ratio:.3})"));
-                        }
-                        spare_sys = Some(trial_sys);
-                        continue;
-                    }
-                    break Ok((trial, trial_sys, dm_removed, ratio, s_before));
-                }
-                Err(fail) => {
-                    if fail.domain {
-                        if domain_failure.is_none() {
-                            domain_failure = Some(fail.msg.clone());
-                        }
-                        last_domain_failure = Some((steps, fail.msg.clone()));
-                    }
-                    let msg = fail.msg;
-                    iters_here += c.newton_max_iterations;
-                    if use_predictor {
-                        // Try the same Δt once more from the unextrapolated state (the
-                        // extrapolation may leave a table or Newton's basin).
-                        use_predictor = false;
-                        continue;
-                    }
-                    retries_here += 1;
-                    total_retries += 1;
-                    if retries_here > c.max_retries_per_step
-                        || total_retries > c.max_retries_total
-                        || dt < DT_MIN_AGE_FRACTION * model.age_s
-                    {
-                        break Err(msg);
-                    }
-                    dt *= c.dt_retry_factor;
-                }
-            }
-        };
-        total_iters += iters_here;
-        let (trial, trial_sys, dm_removed, ratio, s_before) = match outcome {
-            Ok(x) => x,
-            Err(reason) => {
-                // Classify the failure (ENGINE decisions: every stop carries a reason).
-                // 1. An envelope that the current Ṁ removes within a small fraction of the
-                //    age is stripped: the step failed on the last wisp of gas.
-                if rate_now.mdot_g_s > 0.0 {
-                    let m_p = model.m_total_g();
-                    let dm_needed = (model.m_env_g() - c.strip_f_env * m_p) / (1.0 - c.strip_f_env);
-                    let t_strip = dm_needed.max(0.0) / rate_now.mdot_g_s;
-                    if t_strip < STRIP_EXTRAPOLATION_AGE_FRACTION * model.age_s {
-                        mass_lost += dm_needed.max(0.0);
-                        break StopReason::EnvelopeStripped {
-                            age_yr: (model.age_s + t_strip) / YEAR_S,
-                        };
-                    }
-                }
-                // 2. The structure left the domain of a microphysics table in this step, or
-                //    in one of the last DOMAIN_MEMORY_STEPS steps (which then only went on
-                //    at ever smaller Δt along the table's edge).
-                let recent = last_domain_failure
-                    .as_ref()
-                    .filter(|(at, _)| steps.saturating_sub(*at) <= DOMAIN_MEMORY_STEPS)
-                    .map(|(_, m)| m.clone());
-                if let Some(detail) = domain_failure.or(recent) {
-                    break StopReason::OutsideMicrophysicsDomain {
-                        age_yr: model.age_s / YEAR_S,
-                        detail,
-                    };
-                }
-                break StopReason::NumericalFailure {
-                    age_yr: model.age_s / YEAR_S,
-                    dt_yr: dt / YEAR_S,
-                    reason,
-                };
-            }
-        };
-        // Accept.
-        prev_rate = Some((rate_now.mdot_g_s, model.age_s));
-        prev_slope = raw_slope;
-        let out_before = model.l[0] - stats_l_radio(run, &model)?;
-        let l_before = model.l[0];
-        previous = Some((std::mem::replace(&mut model, trial), dt));
-        spare_sys = Some(std::mem::replace(&mut sys, trial_sys));
-        s_prev = sys.zones.iter().map(|z| z.s).collect();
-        ds_prev = s_prev.iter().zip(&s_before).map(|(s, s0)| s - s0).collect();
-        mass_lost += dm_removed;
-        steps += 1;
-        // The step's energy loss in the integrator's order: end-of-step luminosities for
-        // backward Euler, the trapezoid for BDF2.
-        let out_now = model.l[0] - stats_l_radio(run, &model)?;
-        match c.time_integrator {
-            TimeIntegrator::BackwardEuler => {
-                e_out += out_now * dt;
-                e_scale += model.l[0].abs() * dt;
-            }
-            TimeIntegrator::Bdf2 => {
-                e_out += 0.5 * (out_now + out_before) * dt;
-                e_scale += 0.5 * (model.l[0].abs() + l_before.abs()) * dt;
-            }
-        }
-        let stats = StepStats {
-            mdot: rate,
-            f_xuv: fx,
-            f_bol: f_bol(phys, &run.orbit, model.age_s)?,
-            l_radio: stats_l_radio(run, &model)?,
-            iterations: iters_here,
-            retries: retries_here,
-        };
-        let e_now = total_energy(&model, &sys, run.cv_mcore);
-        let rel = if e_scale > 0.0 {
-            (e_now - e0 + e_out) / e_scale
-        } else {
-            0.0
-        };
-        let row = make_row(run, &model, &sys, steps, dt, &stats, mass_lost, e_now, rel);
-        emit(tape, c, &row, &model, &sys);
-        last_row = row;
-        // Next dt.
-        let grow = if ratio > 0.0 {
-            (1.0 / ratio).sqrt().clamp(0.3, c.dt_max_growth)
-        } else {
-            c.dt_max_growth
-        };
-        dt *= grow;
-        // Stops after the step.
-        let f_env = model.m_env_g() / model.m_total_g();
-        if f_env < c.strip_f_env {
-            break StopReason::EnvelopeStripped {
-                age_yr: model.age_s / YEAR_S,
-            };
-        }
-        if sys.boundary.r_photo_cm > c.unbound_hill_fraction * run.orbit.r_hill_cm {
-            break StopReason::EnvelopeUnbound {
-                age_yr: model.age_s / YEAR_S,
-                reason: UnboundReason::BeyondHillRadius,
-            };
-        }
-        let r_bondi = bondi_radius_cm(model.m_total_g(), sys.boundary.t_eq_k);
-        if sys.boundary.r_photo_cm > c.unbound_bondi_fraction * r_bondi {
-            break StopReason::EnvelopeUnbound {
-                age_yr: model.age_s / YEAR_S,
-                reason: UnboundReason::BeyondBondiRadius,
-            };
-        }
-        if plan.every_steps > 0 && steps.is_multiple_of(plan.every_steps) {
-            let ck = Checkpoint::new(
-                run,
-                plan,
-                snapshot!(),
-                tape.events.clone(),
-                t0.elapsed().as_secs_f64(),
-                None,
-            );
-            tape.inner.on_checkpoint(&ck);
-        }
-    };
-    let kept = (plan.every_steps > 0).then(|| snapshot!());
-    let state = LoopState {
-        model,
-        sys,
-        s_prev,
-        ds_prev,
-        previous,
-        dt,
-        steps,
-        total_retries,
-        total_iters,
-        mass_lost,
-        e0,
-        e_out,
-        e_scale,
-        last_row,
-        prev_rate,
-        prev_slope,
-        last_domain_failure,
-    };
-    let summary = state.into_summary(stop, plan.attempt.s_kb, t0.elapsed().as_secs_f64());
-    Ok((summary, kept))
 }
 
 fn stats_l_radio(run: &Run<'_>, model: &Model) -> Result<f64, PhysicsError> {

@@ -3,6 +3,46 @@
 
 use crate::controls::Controls;
 use crate::model::Model;
+use kelvin_api::constants::YEAR_S;
+
+/// Δt at the start of a step at `age_s`: within `dt_max_yr` and `dt_max_age_fraction` of
+/// the age (but not below `dt_initial_yr`).
+pub(super) fn limit_at_start(c: &Controls, age_s: f64, dt: f64) -> f64 {
+    let dt_cap = (c.dt_max_age_fraction * age_s).max(c.dt_initial_yr * YEAR_S);
+    dt.min(c.dt_max_yr * YEAR_S).min(dt_cap)
+}
+
+/// Δt of a step from `age_s` that neither crosses the age at which mass loss starts (with
+/// mass loss on) nor goes beyond the requested age `max_age_s`.
+pub(super) fn limit_to_ages(
+    c: &Controls,
+    age_s: f64,
+    max_age_s: f64,
+    mass_loss_on: bool,
+    mut dt: f64,
+) -> f64 {
+    // A step does not cross the age at which mass loss starts: the explicit Ṁ of the
+    // first mass-loss step is then taken at that age, whatever the step control.
+    let t_ml = c.mass_loss_start_yr * YEAR_S;
+    if mass_loss_on && age_s < t_ml * (1.0 - 1e-12) && age_s + dt > t_ml {
+        dt = t_ml - age_s;
+    }
+    // Not beyond the requested age.
+    let remaining = max_age_s - age_s;
+    if dt > remaining {
+        dt = remaining;
+    }
+    dt
+}
+
+/// The factor of the next step's Δt after a step with change ratio `ratio`.
+pub(super) fn growth(c: &Controls, ratio: f64) -> f64 {
+    if ratio > 0.0 {
+        (1.0 / ratio).sqrt().clamp(0.3, c.dt_max_growth)
+    } else {
+        c.dt_max_growth
+    }
+}
 
 /// A redo whose change ratio stayed above this fraction of the previous redo's, although Δt
 /// was cut to less than half, is accepted (the change does not scale with Δt).
