@@ -7,9 +7,8 @@
 
 use crate::controls::Controls;
 use crate::error::{CheckpointError, EngineError};
-use crate::evolve::{
-    Event, HistoryRow, LoopState, Plan, Profile, Run, StopReason, UnboundReason, COOLER_RESTARTS,
-};
+use crate::evolve::state::{Event, LoopState};
+use crate::evolve::{HistoryRow, Profile, StopReason, COOLER_RESTARTS};
 use crate::model::Model;
 use crate::physics::Physics;
 use crate::planet::PlanetSpec;
@@ -43,7 +42,7 @@ pub struct Checkpoint {
     pub(crate) state: LoopState,
     pub(crate) events: Vec<Event>,
     pub(crate) wall_time_s: f64,
-    pub(crate) stop: Option<SavedStop>,
+    pub(crate) stop: Option<StopReason>,
 }
 
 /// The inputs of the run a checkpoint belongs to.
@@ -69,79 +68,6 @@ fn physics_ids(phys: &Physics) -> Vec<String> {
     .collect()
 }
 
-/// [`StopReason`] for postcard, which cannot read its internally tagged serde form.
-#[derive(Clone, Serialize, Deserialize)]
-pub(crate) enum SavedStop {
-    MaxAge,
-    EnvelopeStripped {
-        age_yr: f64,
-    },
-    EnvelopeUnbound {
-        age_yr: f64,
-        reason: UnboundReason,
-    },
-    OutsideMicrophysicsDomain {
-        age_yr: f64,
-        detail: String,
-    },
-    NumericalFailure {
-        age_yr: f64,
-        dt_yr: f64,
-        reason: String,
-    },
-    MaxSteps,
-}
-
-impl From<&StopReason> for SavedStop {
-    fn from(s: &StopReason) -> Self {
-        match s.clone() {
-            StopReason::MaxAge => Self::MaxAge,
-            StopReason::EnvelopeStripped { age_yr } => Self::EnvelopeStripped { age_yr },
-            StopReason::EnvelopeUnbound { age_yr, reason } => {
-                Self::EnvelopeUnbound { age_yr, reason }
-            }
-            StopReason::OutsideMicrophysicsDomain { age_yr, detail } => {
-                Self::OutsideMicrophysicsDomain { age_yr, detail }
-            }
-            StopReason::NumericalFailure {
-                age_yr,
-                dt_yr,
-                reason,
-            } => Self::NumericalFailure {
-                age_yr,
-                dt_yr,
-                reason,
-            },
-            StopReason::MaxSteps => Self::MaxSteps,
-        }
-    }
-}
-
-impl From<SavedStop> for StopReason {
-    fn from(s: SavedStop) -> Self {
-        match s {
-            SavedStop::MaxAge => Self::MaxAge,
-            SavedStop::EnvelopeStripped { age_yr } => Self::EnvelopeStripped { age_yr },
-            SavedStop::EnvelopeUnbound { age_yr, reason } => {
-                Self::EnvelopeUnbound { age_yr, reason }
-            }
-            SavedStop::OutsideMicrophysicsDomain { age_yr, detail } => {
-                Self::OutsideMicrophysicsDomain { age_yr, detail }
-            }
-            SavedStop::NumericalFailure {
-                age_yr,
-                dt_yr,
-                reason,
-            } => Self::NumericalFailure {
-                age_yr,
-                dt_yr,
-                reason,
-            },
-            SavedStop::MaxSteps => Self::MaxSteps,
-        }
-    }
-}
-
 fn corrupt(reason: impl Into<String>) -> CheckpointError {
     CheckpointError::Corrupt {
         reason: reason.into(),
@@ -149,9 +75,14 @@ fn corrupt(reason: impl Into<String>) -> CheckpointError {
 }
 
 impl Checkpoint {
+    /// The checkpoint of the run of `spec`, `controls` and `phys` in its attempt after
+    /// `restarts` cooler restarts, started at `start_entropy_kb`.
     pub(crate) fn new(
-        run: &Run<'_>,
-        plan: &Plan,
+        spec: &PlanetSpec,
+        controls: &Controls,
+        phys: &Physics,
+        restarts: usize,
+        start_entropy_kb: f64,
         state: LoopState,
         events: Vec<Event>,
         wall_time_s: f64,
@@ -160,16 +91,16 @@ impl Checkpoint {
         Self {
             kelvin_version: env!("CARGO_PKG_VERSION").to_string(),
             inputs: Inputs {
-                spec: run.spec.clone(),
-                controls: run.controls.clone(),
-                physics: physics_ids(run.phys),
+                spec: spec.clone(),
+                controls: controls.clone(),
+                physics: physics_ids(phys),
             },
-            restarts: plan.attempt.restarts,
-            start_entropy_kb: plan.attempt.s_kb,
+            restarts,
+            start_entropy_kb,
             state,
             events,
             wall_time_s,
-            stop: stop.map(SavedStop::from),
+            stop: stop.cloned(),
         }
     }
 
@@ -210,7 +141,7 @@ impl Checkpoint {
 
     /// Why the run ended, for a complete checkpoint.
     pub fn stop(&self) -> Option<StopReason> {
-        self.stop.clone().map(StopReason::from)
+        self.stop.clone()
     }
 
     /// The history rows of the running attempt so far, model 0 first.
@@ -363,5 +294,46 @@ mod tests {
         let back: Vec<f64> = postcard::from_bytes(&b).unwrap();
         let bits = |v: &[f64]| v.iter().map(|x| x.to_bits()).collect::<Vec<_>>();
         assert_eq!(bits(&xs), bits(&back));
+    }
+
+    #[test]
+    fn postcard_reads_back_every_stop_reason() {
+        use crate::{NoStartNumbers, StopReason, UnboundReason};
+        let numbers = NoStartNumbers {
+            r_limit_rearth: 1.0,
+            r_bondi_rearth: 2.0,
+            r_hill_rearth: 3.0,
+            r_core_rearth: 4.0,
+            t_eq_k: 5.0,
+            s_range_kb: (6.0, 7.0),
+            smallest_static_beyond_limit: Some((8.0, 9.0)),
+        };
+        let stops = [
+            StopReason::MaxAge,
+            StopReason::EnvelopeStripped { age_yr: 1.5e9 },
+            StopReason::EnvelopeUnbound {
+                age_yr: 3.0,
+                reason: UnboundReason::BeyondBondiRadius,
+            },
+            StopReason::EnvelopeUnbound {
+                age_yr: 0.0,
+                reason: UnboundReason::NoBoundStart(Box::new(numbers)),
+            },
+            StopReason::OutsideMicrophysicsDomain {
+                age_yr: 2.0,
+                detail: "eos".into(),
+            },
+            StopReason::NumericalFailure {
+                age_yr: 2.0,
+                dt_yr: 0.1,
+                reason: "newton".into(),
+            },
+            StopReason::MaxSteps,
+        ];
+        for stop in stops {
+            let b = postcard::to_allocvec(&Some(stop.clone())).unwrap();
+            let back: Option<StopReason> = postcard::from_bytes(&b).unwrap();
+            assert_eq!(back, Some(stop));
+        }
     }
 }

@@ -3,10 +3,10 @@
 //! passed on.
 
 use super::evolution::{AttemptId, Evolution, Plan, Start};
-use super::history::Event;
 use super::inputs::Prepared;
 use super::observer::{replay, Observer, Tape};
 use super::start::{next_cooler_start, COOLER_RESTARTS};
+use super::state::Event;
 use super::stop::{RunSummary, StopReason};
 use crate::error::EngineError;
 use crate::planet::InitialState;

@@ -2,14 +2,14 @@
 //! static model or a saved state) and takes accepted steps, with retries and redos, until a
 //! stop.
 
-use super::history::{make_row, total_energy, Event, StepStats};
+use super::history::{make_row, total_energy, StepStats};
 use super::inputs::Run;
 use super::massloss::{
     rate_at_start, strip_within_step, StepRate, STRIP_EXTRAPOLATION_AGE_FRACTION,
 };
 use super::observer::{emit, Observer, Tape};
 use super::orbit::{bondi_radius_cm, f_bol, f_xuv};
-use super::state::LoopState;
+use super::state::{Event, LoopState};
 use super::step::attempt_step;
 use super::stop::{RunSummary, StopReason, UnboundReason};
 use super::timestep::{self, DT_MIN_AGE_FRACTION, REDO_INSENSITIVE_FRACTION};
@@ -26,9 +26,9 @@ use std::time::Instant;
 
 /// Which attempt of the cooler-restart loop runs: restarts before it and its start entropy.
 #[derive(Debug, Clone, Copy)]
-pub(crate) struct AttemptId {
-    pub(crate) restarts: usize,
-    pub(crate) s_kb: f64,
+pub(super) struct AttemptId {
+    pub(super) restarts: usize,
+    pub(super) s_kb: f64,
 }
 
 /// Where an attempt starts.
@@ -40,11 +40,11 @@ pub(super) enum Start {
 }
 
 /// How checkpoints are taken in one attempt.
-pub(crate) struct Plan {
+pub(super) struct Plan {
     /// Accepted steps between checkpoints (0 = none).
-    pub(crate) every_steps: usize,
+    pub(super) every_steps: usize,
     /// The attempt running.
-    pub(crate) attempt: AttemptId,
+    pub(super) attempt: AttemptId,
 }
 
 /// A run whose retries are exhausted within this many accepted steps of a
@@ -174,9 +174,13 @@ impl<'r> Evolution<'r> {
         wall_time_s: f64,
         stop: Option<&StopReason>,
     ) -> Checkpoint {
+        let run = self.run;
         Checkpoint::new(
-            self.run,
-            plan,
+            run.spec,
+            run.controls,
+            run.phys,
+            plan.attempt.restarts,
+            plan.attempt.s_kb,
             self.state.clone(),
             events,
             wall_time_s,

@@ -1,5 +1,4 @@
-//! The history of a run: its rows and profiles, how they are formed from a model, and the
-//! events an observer is told.
+//! The history of a run: its rows and profiles, and how they are formed from a model.
 
 use super::inputs::Run;
 use crate::model::Model;
@@ -113,13 +112,6 @@ pub struct Profile {
     pub kappa: Vec<f64>,
     /// Convective top face (Schwarzschild).
     pub convective: Vec<bool>,
-}
-
-/// What an [`Observer`](crate::Observer) was told during one attempt of a run.
-#[derive(Debug, Clone, Serialize, Deserialize)]
-pub(crate) enum Event {
-    Step(HistoryRow),
-    Profile(HistoryRow, Box<Profile>),
 }
 
 /// Total energy of the envelope plus the core's thermal energy [erg] (see [`HistoryRow`]).

@@ -11,10 +11,10 @@ use crate::planet::{cr16_s_max_kb, PlanetSpec};
 use kelvin_api::constants::{M_EARTH_CGS, R_EARTH_CGS, SIGMA_SB_CGS};
 
 /// Per-run fixed quantities.
-pub(crate) struct Run<'a> {
-    pub(crate) phys: &'a Physics,
-    pub(crate) spec: &'a PlanetSpec,
-    pub(crate) controls: &'a Controls,
+pub(super) struct Run<'a> {
+    pub(super) phys: &'a Physics,
+    pub(super) spec: &'a PlanetSpec,
+    pub(super) controls: &'a Controls,
     pub(super) orbit: Orbit,
     /// Heat capacity of the core c_v M_core [erg K⁻¹].
     pub(super) cv_mcore: f64,

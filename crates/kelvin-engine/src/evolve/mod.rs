@@ -16,7 +16,7 @@
 
 mod attempts;
 mod evolution;
-pub(crate) mod history;
+mod history;
 mod inputs;
 mod massloss;
 mod observer;
@@ -32,11 +32,7 @@ pub use observer::{HistoryRecorder, NullObserver, Observer};
 pub use step::StepOutcome;
 pub use stop::{NoStartNumbers, RunSummary, StopReason, UnboundReason};
 
-pub(crate) use evolution::{AttemptId, Plan};
-pub(crate) use history::Event;
-pub(crate) use inputs::Run;
 pub(crate) use start::COOLER_RESTARTS;
-pub(crate) use state::LoopState;
 
 use crate::checkpoint::Checkpoint;
 use crate::controls::Controls;
@@ -44,7 +40,7 @@ use crate::error::EngineError;
 use crate::physics::Physics;
 use crate::planet::PlanetSpec;
 use attempts::run_attempts;
-use evolution::Start;
+use evolution::{AttemptId, Start};
 use inputs::Prepared;
 use observer::replay;
 use std::time::Instant;

@@ -1,7 +1,8 @@
 //! Observers of a run: the trait, two simple observers, and the tape that holds or records
 //! the events of an attempt for cooler restarts and checkpoints.
 
-use super::history::{make_profile, Event, HistoryRow, Profile};
+use super::history::{make_profile, HistoryRow, Profile};
+use super::state::Event;
 use crate::checkpoint::Checkpoint;
 use crate::controls::Controls;
 use crate::model::Model;

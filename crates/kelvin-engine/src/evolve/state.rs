@@ -1,11 +1,18 @@
-//! The state the evolution loop carries from one accepted step to the next: what a
-//! checkpoint saves and a resumed run continues from.
+//! The state the evolution loop carries from one accepted step to the next, and the events
+//! an observer was told: what a checkpoint saves and a resumed run continues from.
 
-use super::history::HistoryRow;
+use super::history::{HistoryRow, Profile};
 use super::stop::{RunSummary, StopReason};
 use crate::model::Model;
 use crate::solver::System;
 use serde::{Deserialize, Serialize};
+
+/// What an [`Observer`](crate::Observer) was told during one attempt of a run.
+#[derive(Debug, Clone, Serialize, Deserialize)]
+pub(crate) enum Event {
+    Step(HistoryRow),
+    Profile(HistoryRow, Box<Profile>),
+}
 
 /// What the evolution loop carries from one accepted step to the next.
 #[derive(Debug, Clone, Serialize, Deserialize)]

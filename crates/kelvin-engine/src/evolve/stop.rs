@@ -45,9 +45,10 @@ pub struct NoStartNumbers {
     pub smallest_static_beyond_limit: Option<(f64, f64)>,
 }
 
-/// Why a run ended.
+/// Why a run ended. Serialised externally tagged (serde's default), which non-self-
+/// describing formats such as a checkpoint's postcard read back.
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
-#[serde(rename_all = "snake_case", tag = "kind")]
+#[serde(rename_all = "snake_case")]
 #[non_exhaustive]
 pub enum StopReason {
     /// The requested age was reached.
