@@ -1,18 +1,18 @@
 //! The evolution of a planet: initial model, BDF2 (or backward-Euler) steps with retries,
 //! mass loss, stops, cooler restarts and checkpoints.
 //!
-//! - [`history`]: history rows, profiles and the energy of a model;
-//! - [`stop`]: why a run ended, and its summary;
-//! - [`observer`]: observers, and the tape of an attempt's events;
-//! - [`orbit`]: the orbit and the host's fluxes, Hill and Bondi radii;
-//! - [`inputs`]: what a run derives from its inputs alone;
-//! - [`start`]: initial models and the colder starts of cooler restarts;
-//! - [`state`]: the loop state a checkpoint saves;
-//! - [`evolution`]: the loop of one attempt;
-//! - [`step`]: one attempt at a step;
-//! - [`timestep`]: Δt control;
-//! - [`massloss`]: Ṁ over a step and the stripping of the envelope;
-//! - [`attempts`]: the cooler-restart loop.
+//! - `history.rs`: history rows, profiles and the energy of a model;
+//! - `stop.rs`: why a run ended, and its summary;
+//! - `observer.rs`: observers, and the tape of an attempt's events;
+//! - `orbit.rs`: the orbit and the host's fluxes, Hill and Bondi radii;
+//! - `inputs.rs`: what a run derives from its inputs alone;
+//! - `start.rs`: initial models and the colder starts of cooler restarts;
+//! - `state.rs`: the loop state a checkpoint saves;
+//! - `evolution.rs`: the loop of one attempt;
+//! - `step.rs`: one attempt at a step;
+//! - `timestep.rs`: Δt control;
+//! - `massloss.rs`: Ṁ over a step and the stripping of the envelope;
+//! - `attempts.rs`: the cooler-restart loop.
 
 mod attempts;
 mod evolution;
