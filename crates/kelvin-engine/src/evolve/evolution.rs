@@ -62,10 +62,15 @@ pub(super) struct Evolution<'r> {
     spare_sys: Option<System>,
 }
 
+/// An accepted attempt as [`step::Attempt`](super::step::Attempt) without its Newton
+/// iterations: the model, its structure, mass removed, change ratio and the start-of-step
+/// entropies s⁰ on the new zones.
+type Accepted = (Model, System, f64, f64, Vec<f64>);
+
 /// The attempts at one step: the accepted one (or why the last failed) and their cost.
 struct Tried {
-    /// The accepted attempt (without its iteration count), or the last failure.
-    outcome: Result<(Model, System, f64, f64, Vec<f64>), String>,
+    /// The accepted attempt, or the last failure.
+    outcome: Result<Accepted, String>,
     /// The mass-loss rate of the last attempt.
     rate: EscapeRate,
     /// Newton iterations of all attempts.
@@ -302,7 +307,7 @@ impl<'r> Evolution<'r> {
         observer: &mut dyn Observer,
         start_rate: &StepRate,
         rate: EscapeRate,
-        (trial, trial_sys, dm_removed, ratio, s_before): (Model, System, f64, f64, Vec<f64>),
+        (trial, trial_sys, dm_removed, ratio, s_before): Accepted,
         iterations: usize,
         retries: usize,
     ) -> Result<(), EngineError> {
