@@ -162,7 +162,7 @@ fn ramp_electrons(e: Dpt, ep: Dpt, et: Dpt) -> (Dpt, Dpt, Dpt) {
 #[non_exhaustive]
 pub enum MetalTreatment {
     /// Metals counted as helium, Y_eff = 1 − X (MESA r7623 in the SCvH region; shared
-    /// physics_params.md §5a). The default.
+    /// docs/physics-params.md §5a). The default.
     AsHelium,
     /// Metals as a third additive-volume component, a Noble–Abel gas
     /// ([`crate::ideal::noble_abel`]) of molecular weight `mu_z` \[m_u\] and limiting density

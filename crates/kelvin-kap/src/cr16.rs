@@ -1,13 +1,14 @@
 //! `mesa_r7623`: the opacity combination MESA r7623 gave Chen & Rogers (2016): the low-T
-//! Freedman tables below, OPAL GS98 Type 1 above, blended in log T (physics_params §5b, from an
-//! r7xxx `kap/private/kap_eval.f`), plus documented extensions where neither table reaches.
+//! Freedman tables below, OPAL GS98 Type 1 above, blended in log T (docs/physics-params.md §5b,
+//! from an r7xxx `kap/private/kap_eval.f`), plus documented extensions where neither table
+//! reaches.
 //!
 //! In the tables' variables u = log10 R (R = ρ/T6³), v = log10 T:
 //!
 //! 1. **Blend (MESA).** κ = (1 − α) κ_low + α κ_high, linear in κ as MESA does, with α = 0 for
 //!    v ≤ v_lo and 1 for v ≥ v_hi, v_lo = 3.80, v_hi = 3.88 (MESA's `kap_blend_logT_lower_bdy` /
 //!    `upper_bdy` defaults of that era; the older pair was 4.0 / 4.1; which pair r7623 itself
-//!    used is unconfirmed, 3.80 / 3.88 being the more likely, physics_params §5b).
+//!    used is unconfirmed, 3.80 / 3.88 being the more likely, docs/physics-params.md §5b).
 //!    *Deviation:* MESA's α is linear in v, which makes ∂κ/∂T jump at v_lo and v_hi; here
 //!    α = s²(3 − 2s), s = (v − v_lo)/(v_hi − v_lo), the C¹ smoothstep with the same end points
 //!    and the same value at the midpoint (|α − s| ≤ 0.096), so the Newton solver sees continuous
@@ -48,7 +49,7 @@ use serde::{Deserialize, Serialize};
 use std::f64::consts::LN_10;
 
 /// MESA's default lower log10 T of the low-T/OPAL blend (`kap_blend_logT_lower_bdy`,
-/// physics_params §5b).
+/// docs/physics-params.md §5b).
 pub const BLEND_LOG10_T_LOWER: f64 = 3.80;
 /// MESA's default upper log10 T of the blend (`kap_blend_logT_upper_bdy`).
 pub const BLEND_LOG10_T_UPPER: f64 = 3.88;

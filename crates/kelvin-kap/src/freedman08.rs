@@ -1,6 +1,7 @@
 //! `freedman08`: the low-temperature Rosseland-mean opacities of Freedman, Marley & Lodders
 //! (2008, ApJS 174, 504) with the 2011 updates, as MESA ships them
-//! (`kap_data/lowT_Freedman11_z0.02.data`, [M/H] = 0, labelled Z = 0.02; physics_params §5b).
+//! (`kap_data/lowT_Freedman11_z0.02.data`, [M/H] = 0, labelled Z = 0.02;
+//! docs/physics-params.md §5b).
 //!
 //! The table is on 125 log10 T (1.88–4.50) × 86 log10 R (−8…9, R = ρ/T6³) and is interpolated
 //! C¹ with the shared bicubic Hermite kernel. It has no X dependence (a single X entry).

@@ -51,10 +51,11 @@ pub const P_MIN_DYN_CM2: f64 = 1.0;
 /// Highest pressure of the fitted tables [dyn cm⁻²] (300 bar).
 pub const P_MAX_DYN_CM2: f64 = 3.0e8;
 
-/// Solar Z that the Freedman [M/H] = 0 tables were labelled with in MESA r7623 (physics_params
-/// §5b: Z labels 0.01, 0.02, 0.04, … for [M/H] = −0.3, 0, +0.3, …).
+/// Solar Z that the Freedman [M/H] = 0 tables were labelled with in MESA r7623
+/// (docs/physics-params.md §5b: Z labels 0.01, 0.02, 0.04, … for [M/H] = −0.3, 0, +0.3, …).
 pub const Z_SOLAR_MESA_R7623: f64 = 0.02;
-/// Solar Z of the corrected MESA labels (Lodders 2003; MESA PR #993/#994, physics_params §5b).
+/// Solar Z of the corrected MESA labels (Lodders 2003; MESA PR #993/#994,
+/// docs/physics-params.md §5b).
 pub const Z_SOLAR_LODDERS03: f64 = 0.0148;
 
 /// What to do outside the fitted (T, P) range.

@@ -1,6 +1,6 @@
 //! `opal_gs98`: OPAL Type 1 Rosseland-mean opacities for the Grevesse & Sauval (1998) metal mix
 //! (Iglesias & Rogers 1996, ApJ 464, 943), the high-temperature tables of MESA r7623's `gs98`
-//! set (physics_params §5b).
+//! set (docs/physics-params.md §5b).
 //!
 //! Six tables are embedded, X = 0.70, 0.80 × Z = 0.02, 0.03, 0.04, each on 70 log10 T
 //! (3.75–8.70) × 19 log10 R (−8…+1), missing entries (high R at log T ≥ 7.2) left missing.

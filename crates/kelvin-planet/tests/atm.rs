@@ -60,7 +60,7 @@ fn exponential_integral_branches_join_at_x_equal_one() {
 
 #[test]
 fn mesa_test_vector_grey_irradiated() {
-    // MESA atm/test/test_output, test_grey_irradiated (physics_params §2a):
+    // MESA atm/test/test_output, test_grey_irradiated (docs/physics-params.md §2a):
     // κ_v = 4e-3, κ_th = 4.3649749e-3, τ = 2.9101127, T_eq = 1000 K, T_int = 900 K →
     // T = 1292.935 K.
     let gamma = 4e-3 / 4.364_974_9e-3;
@@ -243,7 +243,7 @@ fn sub_neptune(l_erg_s: f64) -> AtmInput {
 #[test]
 fn owen_power_law_boundary_pressure() {
     // With κ = 10^−7.32 P^0.68 T^0.45 (Rogers & Seager 2010; Owen's MESA boundary,
-    // physics_params §2d) the boundary pressure is P = [g τ / (10^−7.32 T^0.45)]^(1/1.68).
+    // docs/physics-params.md §2d) the boundary pressure is P = [g τ / (10^−7.32 T^0.45)]^(1/1.68).
     let atm = Guillot10::new(Guillot10Params::default()).unwrap();
     for input in [sub_neptune(1e25), sub_neptune(1e22)] {
         let bc = atm
@@ -267,7 +267,7 @@ fn owen_power_law_boundary_pressure() {
 #[test]
 fn constant_opacity_partials_are_owens_analytic_ones() {
     // κ = const: P_b = g τ_b / κ, so ∂lnP/∂lnR = −2, ∂lnP/∂lnM = +1, ∂lnP/∂lnL = 0 (the
-    // partials of Owen's fixed-τ boundary, physics_params §2d); T depends on L and R only
+    // partials of Owen's fixed-τ boundary, docs/physics-params.md §2d); T depends on L and R only
     // through T_int⁴ ∝ L R⁻²: ∂lnT/∂lnL = s_int/4, ∂lnT/∂lnR = −s_int/2, ∂lnT/∂lnM = 0.
     let atm = Guillot10::new(Guillot10Params::default()).unwrap();
     let input = sub_neptune(3e24);

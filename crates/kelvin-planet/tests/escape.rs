@@ -9,7 +9,7 @@ use kelvin_planet::escape::{
     r_euv_cm, EscapeError, EscapeInput, EscapeMode, EscapeParams, EscapeRegime, MurrayClay09,
 };
 
-/// MC09 fiducial hot Jupiter: 0.7 M_J, 1.4 R_J (physics_params §6).
+/// MC09 fiducial hot Jupiter: 0.7 M_J, 1.4 R_J (docs/physics-params.md §6).
 fn mc09_m() -> f64 {
     0.7 * M_JUPITER_CGS
 }
@@ -27,7 +27,7 @@ fn el(eps: f64, f: f64) -> f64 {
 
 #[test]
 fn rr_limited_rates_of_the_mc09_fiducial_planet() {
-    // physics_params §6: CR16 eq. 3 for the fiducial planet with R_EUV = R_p gives
+    // docs/physics-params.md §6: CR16 eq. 3 for the fiducial planet with R_EUV = R_p gives
     // 1.12e11, 5.29e11, 3.74e12 g/s at F = 450, 1e4, 5e5 erg cm⁻² s⁻¹ (2 %).
     for (f, want) in [(450.0, 1.12e11), (1e4, 5.29e11), (5e5, 3.74e12)] {
         assert_relative_eq!(rr(f), want, max_relative = 0.02);
@@ -257,7 +257,7 @@ fn escape_params_round_trip_through_toml() {
 
 #[test]
 fn rr_limited_rate_needs_its_sonic_point_above_r_euv() {
-    // The MC09 hot Jupiter has λ = GM/(c_s² R) ≈ 5.4 (physics_params §6): the rr-limited
+    // The MC09 hot Jupiter has λ = GM/(c_s² R) ≈ 5.4 (docs/physics-params.md §6): the rr-limited
     // rate applies. A 6 M⊕ planet puffed to 8 R⊕ has λ ≈ 0.5: its sonic point
     // GM/(2c_s²) lies inside R_EUV, MC09 eq. 20 does not describe it, energy-limited is imposed.
     let model = MurrayClay09::new(EscapeParams::default()).unwrap();

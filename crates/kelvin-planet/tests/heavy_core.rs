@@ -32,7 +32,7 @@ fn rogers11_radii_at_1_5_20_earth_masses() {
 
 #[test]
 fn fmb07_fifty_fifty_core_at_ten_earth_masses() {
-    // physics_params §7: FMB07 ice/rock relation with f = 0.5 gives 2.46 R⊕ at 10 M⊕
+    // docs/physics-params.md §7: FMB07 ice/rock relation with f = 0.5 gives 2.46 R⊕ at 10 M⊕
     // (and the CR16 ice–rock fit 2.37 R⊕).
     let r = CoreKind::IceRock5050.radius_rearth(10.0).unwrap();
     assert_relative_eq!(r, 2.46, max_relative = 2.5e-3);
@@ -74,14 +74,14 @@ fn heat_capacities_are_cr16s() {
 
 #[test]
 fn chondritic_heating_at_4p5_gyr() {
-    // physics_params §1b (from the CR16-lineage table): ΣH(4.5 Gyr) = 5.27e-12 W kg⁻¹
+    // docs/physics-params.md §1b (from the CR16-lineage table): ΣH(4.5 Gyr) = 5.27e-12 W kg⁻¹
     // = 5.269e-8 erg g⁻¹ s⁻¹. Tolerance 2 %: CR16's text half-lives (used here) and the
     // code's decay constants differ by up to 1.1 % in ΣH.
     let rp = RadiogenicParams::default();
     let h = rp.specific_power_erg_g_s(4.5 * GYR_S).unwrap();
     let w_per_kg = h * 1e-4;
     assert_relative_eq!(w_per_kg, 5.27e-12, max_relative = 0.02);
-    // The usual present-day chondritic value is ~5e-12 W/kg (physics_params §1b); we are
+    // The usual present-day chondritic value is ~5e-12 W/kg (docs/physics-params.md §1b); we are
     // within 7 % of it.
     assert_relative_eq!(w_per_kg, 5.0e-12, max_relative = 0.07);
     // Shares at 4.5 Gyr [1e-8 erg g⁻¹ s⁻¹]: K40 3.03, U235 0.055, U238 1.14, Th232 1.04.
@@ -93,14 +93,14 @@ fn chondritic_heating_at_4p5_gyr() {
 
 #[test]
 fn chondritic_heating_table() {
-    // physics_params §1b: t = 0, 1, 10 Gyr → 4.490e-7, 2.601e-7, 1.424e-8 erg g⁻¹ s⁻¹
+    // docs/physics-params.md §1b: t = 0, 1, 10 Gyr → 4.490e-7, 2.601e-7, 1.424e-8 erg g⁻¹ s⁻¹
     // (2 %: half-life choice, as above).
     let rp = RadiogenicParams::default();
     for (t, want) in [(0.0, 4.49e-7), (1.0, 2.601e-7), (10.0, 1.424e-8)] {
         let h = rp.specific_power_erg_g_s(t * GYR_S).unwrap();
         assert_relative_eq!(h, want, max_relative = 0.02);
     }
-    // L_radio(0) of a 1 M⊕ rocky core: 2.68e21 erg s⁻¹ (physics_params §1b).
+    // L_radio(0) of a 1 M⊕ rocky core: 2.68e21 erg s⁻¹ (docs/physics-params.md §1b).
     let core = HeavyCore::new(&HeavyCoreParams::default(), M_EARTH_CGS).unwrap();
     assert_relative_eq!(
         core.l_radio_erg_s(0.0).unwrap(),

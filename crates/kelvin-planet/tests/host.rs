@@ -16,7 +16,7 @@ fn ribas05_at_1_and_4p56_gyr() {
         29.7,
         max_relative = 1e-12
     );
-    // Present Sun (4.56 Gyr): ≈ 4.6 (physics_params §4; a web source quotes 4.64).
+    // Present Sun (4.56 Gyr): ≈ 4.6 (docs/physics-params.md §4; a web source quotes 4.64).
     let now = host.f_xuv_erg_cm2_s(4.56 * GYR_S, AU_CGS).unwrap();
     assert_relative_eq!(now, 4.6, max_relative = 0.01);
     assert_relative_eq!(now, 4.64, max_relative = 0.02);
@@ -30,7 +30,7 @@ fn ribas05_at_1_and_4p56_gyr() {
 
 #[test]
 fn ribas05_saturates_continuously_at_100_myr() {
-    // physics_params §4 quotes 503.9 erg cm⁻² s⁻¹ for the saturated value; the formula
+    // docs/physics-params.md §4 quotes 503.9 erg cm⁻² s⁻¹ for the saturated value; the formula
     // 29.7 × 0.1^−1.23 = 29.7 × 16.982 = 504.4 (the note's 503.9 is an arithmetic slip of
     // 0.1 %), hence the 1.5e-3 tolerance.
     let host = Host::sun_like();
@@ -57,7 +57,7 @@ fn xuv_scales_as_inverse_square_distance() {
 #[test]
 fn cr16_lineage_euv_law() {
     // log10 L_EUV = 29.12 − 1.24 log10(t/Gyr): 46.9 erg cm⁻² s⁻¹ at 1 AU and 1 Gyr
-    // (physics_params §4), no saturation (so t = 0 is out of its domain).
+    // (docs/physics-params.md §4), no saturation (so t = 0 is out of its domain).
     let host = Host::new(HostParams {
         xuv: XuvLaw::cr16_lineage(),
         ..HostParams::default()

@@ -1,5 +1,5 @@
 #![allow(clippy::unwrap_used, clippy::expect_used, clippy::panic)]
-//! The choices of the CR16 code lineage (physics_params.md §8) against the numbers its
+//! The choices of the CR16 code lineage (docs/physics-params.md §8) against the numbers its
 //! sources state: the 5800 K Sun and its flux unit, T_eq with A = 0.1, the Rogers & Seager
 //! (2010) opacity law at the boundary, the v40 core table, the unsaturated Ribas law and
 //! the lineage's energy-limited rate. Expected values come from the sources or from their
@@ -27,7 +27,7 @@ fn lineage_host() -> Host {
     .unwrap()
 }
 
-/// physics_params.md §8a: the lineage's "F⊕" is 1.3562e6 erg cm⁻² s⁻¹ (its "10 F⊕" absorbs
+/// docs/physics-params.md §8a: the lineage's "F⊕" is 1.3562e6 erg cm⁻² s⁻¹ (its "10 F⊕" absorbs
 /// 0.9 × 1.3562e7); 0.4 % below the IAU 1.361e6.
 #[test]
 fn sun5800k_flux_unit_is_1p356e6() {
@@ -129,7 +129,7 @@ fn t_eq_with_albedo_0p1_at_lineage_fluxes() {
     );
 }
 
-/// physics_params.md §2d: κ = 10^−7.32 P^0.68 T^0.45 (cgs, P in dyn cm⁻²) gives
+/// docs/physics-params.md §2d: κ = 10^−7.32 P^0.68 T^0.45 (cgs, P in dyn cm⁻²) gives
 /// 1.29e-2 cm² g⁻¹ at 1 bar and 1000 K (source rounding: 0.5 %).
 #[test]
 fn rogers_seager10_kappa_at_1_bar_1000_k() {
@@ -202,7 +202,7 @@ fn v40_radii_at_tabulated_masses_are_exact() {
     assert_eq!(t.masses_mearth()[125], 100.0);
 }
 
-/// physics_params.md §8d / the table's README: the table is 3.5 % below CR16's
+/// docs/physics-params.md §8d / the table's README: the table is 3.5 % below CR16's
 /// 0.97 M^0.28 at 20 M⊕ (2.244 vs 2.168), equal at 1 M⊕ (0.1 %), 0.6 % below at 10 M⊕.
 #[test]
 fn v40_offset_from_cr16_power_law() {
@@ -286,7 +286,7 @@ fn v40_table_matches_its_checksum_line() {
     assert!(text.trim_end().ends_with("2.994043e+00"));
 }
 
-/// physics_params.md §8c: 29.7 ((t + 1 Myr)/Gyr)^−1.23 at 10 Myr is 15× a law held at its
+/// docs/physics-params.md §8c: 29.7 ((t + 1 Myr)/Gyr)^−1.23 at 10 Myr is 15× a law held at its
 /// 100 Myr value (by hand: (0.011/0.1)^−1.23 = 15.1).
 #[test]
 fn unsaturated_ribas_is_15x_at_10_myr() {

@@ -152,17 +152,17 @@ pub(crate) fn check(what: &'static str, value: f64, req: Req) -> Result<f64, Atm
 pub struct Guillot10Params {
     /// Thermal optical depth τ_b of the base of the atmosphere (dimensionless, > 0).
     /// Default ⅔: CR16 §2.2 follow Owen & Wu (2013), whose MESA boundary
-    /// (`jo276/MESAplanet` `planetary_atm`, physics_params §2d) uses τ_IR = max(⅔, b·⅔);
+    /// (`jo276/MESAplanet` `planetary_atm`, docs/physics-params.md §2d) uses τ_IR = max(⅔, b·⅔);
     /// with b = 1 this is ⅔, the level at which CR16 quote radii, so the model's outer
     /// radius is then the quoted radius.
     pub tau_boundary: f64,
     /// Visible (stellar-irradiation) opacity κ_v [cm² g⁻¹], > 0. Default 4 × 10⁻³: the MESA
     /// default `atm_irradiated_kap_v` (CR16 §2 use "the default MESA input options unless
-    /// otherwise stated"; Owen & Wu's value is not known, physics_params §2d).
+    /// otherwise stated"; Owen & Wu's value is not known, docs/physics-params.md §2d).
     pub kappa_v_cm2_g: f64,
     /// Bond albedo A, in [0, 1): T_eq⁴ = (1 − A) F / (4σ). Default 0. CR16 §2.2 take
     /// albedos "from Fortney et al. (2007)", but no FMB07 albedo table was located
-    /// (physics_params §3). The FMB07 distance-table temperature labels (1960, 1300, 875 K
+    /// (docs/physics-params.md §3). The FMB07 distance-table temperature labels (1960, 1300, 875 K
     /// at 0.02, 0.045, 0.1 AU; UNCONFIRMED, reference/literature §8) imply A ≈ 0.02–0.04 for
     /// the close-in orbits where CR16's sub-Neptunes sit, so 0 is within a few per cent in
     /// T_eq⁴ there; the CR16-lineage PlanetSuite script uses 0.20 instead.
@@ -190,7 +190,7 @@ pub enum ThermalOpacity {
     /// The Rogers & Seager (2010, ApJ 712, 974) power-law fit to the Freedman et al. (2008)
     /// opacities, κ_th = 10^−7.32 P^0.68 T^0.45 cm² g⁻¹ with P in dyn cm⁻² and T in K
     /// (1.29e-2 cm² g⁻¹ at 1 bar and 1000 K), as the fixed-τ boundary of Owen & Wu's MESA
-    /// code and of a public MESA driver of the CR16 code lineage use it (physics_params.md
+    /// code and of a public MESA driver of the CR16 code lineage use it (docs/physics-params.md
     /// §2d, §8b). With τ = κ_th P/g the boundary pressure is
     /// P = [g τ / (10^−7.32 T^0.45)]^(1/1.68).
     RogersSeager10,
@@ -331,7 +331,7 @@ pub struct Photospheres {
 }
 
 /// T_eq from the bolometric flux at the planet: T_eq⁴ = (1 − A) F / (4σ) (full
-/// redistribution; CR16 §2.2, MESA `irradiation_flux` convention, physics_params §2c).
+/// redistribution; CR16 §2.2, MESA `irradiation_flux` convention, docs/physics-params.md §2c).
 /// `flux_erg_cm2_s` ≥ 0, `bond_albedo` in [0, 1). Returns K.
 pub fn t_eq_from_flux(flux_erg_cm2_s: f64, bond_albedo: f64) -> Result<f64, AtmError> {
     let f = check("flux_erg_cm2_s", flux_erg_cm2_s, Req::NonNegative)?;

@@ -2,7 +2,7 @@
 //!
 //! K(ξ) = 1 − 3/(2ξ) + 1/(2ξ³), ξ = R_Hill / R_EUV, R_Hill = a (M_p / (3 M_*))^(1/3)
 //! (CR16 §2.3). The exponent is the real 1/3 (a CR16-lineage routine writes Fortran integer
-//! 1/3 = 0, which makes R_Hill = a and K ≈ 1; physics_params §6). K → 1 for ξ → ∞ and K → 0
+//! 1/3 = 0, which makes R_Hill = a and K ≈ 1; docs/physics-params.md §6). K → 1 for ξ → ∞ and K → 0
 //! at ξ = 1 (Roche-lobe overflow).
 
 use super::{check, EscapeError};

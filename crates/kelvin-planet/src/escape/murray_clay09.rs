@@ -27,7 +27,7 @@ pub fn energy_limited_g_s(
     Ok(eps * PI * f * r * re * re / (G_CGS * m * k))
 }
 
-/// The CR16 lineage's energy-limited rate (physics_params.md §8c): Ṁ = ε π F_XUV R_p³ /
+/// The CR16 lineage's energy-limited rate (docs/physics-params.md §8c): Ṁ = ε π F_XUV R_p³ /
 /// (G M_p) [g s⁻¹] — CR16 eq. 1 with K = 1 and R_EUV = R_p. Inputs cgs.
 pub fn lineage_energy_limited_g_s(
     efficiency: f64,

@@ -86,14 +86,14 @@ pub enum CoreRadiusRelation {
     #[default]
     Cr16Fits,
     /// The "Planet model v40" table at P_ext = 10 Pa for the rocky core, as the population
-    /// driver of the CR16 code lineage uses it ([`rogers_v40`]; physics_params.md §8d).
+    /// driver of the CR16 code lineage uses it ([`rogers_v40`]; docs/physics-params.md §8d).
     /// Rocky cores only, 0.1–100 M⊕.
     #[serde(rename = "rogers_v40_10pa")]
     RogersV40TenPa,
     /// The lineage's cores as far as they are public: the v40 table (P_ext = 10 Pa) for the
     /// rocky core (continued beyond 0.1–100 M⊕ with CR16's exponent 0.28), CR16's fits for
     /// the others (the lineage's ice–rock table is not public,
-    /// physics_params.md §8d). What `preset = "cr16_lineage"` sets.
+    /// docs/physics-params.md §8d). What `preset = "cr16_lineage"` sets.
     #[serde(rename = "lineage_v40")]
     LineageV40,
     /// CR16 §2.1's power laws for every kind: rocky 0.97 M^0.28, ice–rock and the 50/50 core
@@ -254,7 +254,7 @@ impl CoreKind {
 
     /// Effective specific heat c_v [erg g⁻¹ K⁻¹]: 1.0 J K⁻¹ g⁻¹ = 10⁷ erg g⁻¹ K⁻¹ (rock) and
     /// 1.2 J K⁻¹ g⁻¹ (ice–rock), CR16 §2.4 after Guillot et al. (1995). The descendant
-    /// inlists' 10¹⁰ (physics_params §1c) is not used.
+    /// inlists' 10¹⁰ (docs/physics-params.md §1c) is not used.
     pub fn specific_heat_erg_g_k(self) -> f64 {
         match self {
             CoreKind::Rocky => 1.0e7,

@@ -6,10 +6,11 @@
 //! - H_i (initial heating per gram of chondritic rock, erg g⁻¹ s⁻¹): ⁴⁰K 3.67 × 10⁻⁷,
 //!   ²³⁵U 4.6 × 10⁻⁸, ²³⁸U 2.3 × 10⁻⁸, ²³²Th 1.3 × 10⁻⁸ — CR16 cite Hartmann (2004); the
 //!   numbers are those of the CR16-lineage MESA code (`imalsky/PlanetSuite`
-//!   `run_star_extras.f` and `thallatt/Photoevaporation`, physics_params §1a; VERIFIED-CODE).
+//!   `run_star_extras.f` and `thallatt/Photoevaporation`, docs/physics-params.md §1a;
+//!   VERIFIED-CODE).
 //! - Half-lives: the CR16 §2.4 text, ⁴⁰K 1.26 × 10⁹, ²³⁵U 7.04 × 10⁸, ²³⁸U 4.468 × 10⁹,
 //!   ²³²Th 1.405 × 10¹⁰ yr (the lineage code uses the Steiger & Jäger 1977 decay constants
-//!   instead; ΣH differs by ≤ 1.1 % over 0–10 Gyr, physics_params §1a).
+//!   instead; ΣH differs by ≤ 1.1 % over 0–10 Gyr, docs/physics-params.md §1a).
 
 use super::{check, CoreError};
 use crate::Req;

@@ -1,6 +1,6 @@
 //! Rocky-core radii from the "Planet model v40" table (30 % Fe, 70 % silicate) at an
 //! external pressure of 10 Pa, as the population driver of a public MESA driver of the CR16
-//! code lineage reads it (physics_params.md §8d; provenance in `data/README.md`).
+//! code lineage reads it (docs/physics-params.md §8d; provenance in `data/README.md`).
 //!
 //! The table (embedded, `data/rogers_v40_fe30_si70.txt`) lists the core radius [R⊕] at
 //! log₁₀(P_ext/Pa) = 1 … 11 for masses 0.1–100 M⊕; the first column (10 Pa) is used. Between

@@ -2,7 +2,7 @@
 //!
 //! F_XUV(t, 1 AU) = F₀ (t / 1 Gyr)^(−β) erg cm⁻² s⁻¹ for t ≥ t_sat, held at the t_sat value
 //! before: F₀ = 29.7, β = 1.23, t_sat = 0.1 Gyr (503.9 erg cm⁻² s⁻¹ at 1 AU when saturated).
-//! Band: 1–1200 Å (Ribas abstract). Provenance (physics_params §4): β VERIFIED-2 (VPLanet
+//! Band: 1–1200 Å (Ribas abstract). Provenance (docs/physics-params.md §4): β VERIFIED-2 (VPLanet
 //! `stellar.c` "RIBAS" model; a public MESA photoevaporation `run_star_extras`); F₀
 //! VERIFIED-CODE (the same MESA code; it gives ≈ 4.6 at 4.56 Gyr); the 0.1 Gyr saturation is
 //! the convention of codes following Ribas (the fitted sample starts near 0.1 Gyr).

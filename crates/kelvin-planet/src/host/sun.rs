@@ -3,7 +3,7 @@
 //! - [`SunUnit::Iau2015`] (default): the IAU 2015 nominal solar luminosity, L☉ = 3.828e33
 //!   erg s⁻¹ (IAU 2015 Resolution B3), and F⊕ = L☉/(4π AU²) = 1.361e6 erg cm⁻² s⁻¹.
 //! - [`SunUnit::Sun5800K`]: the host of a public MESA driver of the CR16 code lineage
-//!   (physics_params.md §8a): a 5800 K blackbody of radius R☉ = 6.9598e10 cm,
+//!   (docs/physics-params.md §8a): a 5800 K blackbody of radius R☉ = 6.9598e10 cm,
 //!   L☉ = 4π R☉² σ (5800 K)⁴ = 3.906e33 erg s⁻¹ (1.0204 IAU L☉). That driver pairs its
 //!   fluxes with orbits, "10 F⊕" with a = 0.32 AU (and 0.1, 1000 F⊕ with 3.2, 0.032 AU,
 //!   AU = 1.496e13 cm), so its F⊕ is the flux of that Sun at 0.32 AU divided by 10:
@@ -15,13 +15,13 @@ use kelvin_api::constants::{L_SUN_CGS, SIGMA_SB_CGS};
 use serde::{Deserialize, Serialize};
 use std::f64::consts::PI;
 
-/// Effective temperature of the lineage's Sun \[K\] (physics_params.md §8a).
+/// Effective temperature of the lineage's Sun \[K\] (docs/physics-params.md §8a).
 pub const LINEAGE_T_SUN_K: f64 = 5800.0;
-/// Solar radius of the lineage's driver \[cm\] (physics_params.md §8a).
+/// Solar radius of the lineage's driver \[cm\] (docs/physics-params.md §8a).
 pub const LINEAGE_R_SUN_CM: f64 = 6.9598e10;
-/// Astronomical unit of the lineage's driver \[cm\] (physics_params.md §8a).
+/// Astronomical unit of the lineage's driver \[cm\] (docs/physics-params.md §8a).
 pub const LINEAGE_AU_CM: f64 = 1.496e13;
-/// The orbit \[lineage AU\] the lineage's driver pairs with 10 F⊕ (physics_params.md §8a).
+/// The orbit \[lineage AU\] the lineage's driver pairs with 10 F⊕ (docs/physics-params.md §8a).
 pub const LINEAGE_A_10_FEARTH_AU: f64 = 0.32;
 
 /// The definition of L☉ and F⊕ a host uses.

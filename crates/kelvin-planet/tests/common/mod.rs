@@ -42,7 +42,7 @@ impl Eos for IdealGas {
 
 /// κ = κ₀ P^a T^b written in (ρ, T) for an ideal gas of the same μ
 /// (Rogers & Seager 2010 fit to Freedman et al. 2008: κ₀ = 10^−7.32, a = 0.68, b = 0.45;
-/// physics_params §2d).
+/// docs/physics-params.md §2d).
 pub struct PowerLawKappa {
     pub log10_kappa0: f64,
     pub a: f64,
