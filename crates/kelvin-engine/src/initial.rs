@@ -1,5 +1,4 @@
-//! Initial models: core plus envelope at a chosen specific entropy (CR16 §2.1, ENGINE.md
-//! "Initial model").
+//! Initial models: core plus envelope at a chosen specific entropy (CR16 §2.1).
 //!
 //! 1. Guess: from the outer boundary at a trial radius R, integrate hydrostatic equilibrium
 //!    inwards in ln P with T(P) = max(T_b, T_ad(P; s_c)) (an isothermal radiative layer over the
@@ -997,8 +996,8 @@ pub fn roche_lobe_hill_fraction(q: f64) -> f64 {
 }
 
 /// Re-solves the static problem at base entropy `s_kb` [k_B/baryon] and the irradiation of
-/// `set`, starting from an existing model (a continuation step; ENGINE.md "Initial model":
-/// build the model by relaxation from a cooler one).
+/// `set`, starting from an existing model (a continuation step of [`continue_in_flux`]: the
+/// model is built by relaxation from a cooler one).
 pub fn relax_static(
     set: &Setup<'_>,
     start: &Model,

@@ -2,11 +2,11 @@
 //!
 //! The envelope of a planet (H/He over an inert core) is solved on a Lagrangian mass mesh
 //! with four unknowns per zone (ln r, L, ln P, ln T), BDF2 in time, by Newton
-//! iteration with the analytic block-tridiagonal Jacobian (`ENGINE.md`; Kippenhahn, Weigert &
-//! Weiss 2012, ch. 12; Paxton et al. 2011 §6). Physics comes in through traits:
-//! [`kelvin_api::Eos`], [`kelvin_api::Opacity`] and the engine-side [`OuterBoundary`],
-//! [`CoreModel`], [`HostStar`], [`MassLoss`] (implemented by thin adapters over
-//! `kelvin-planet`, or by the stand-ins in [`testing`]).
+//! iteration with the analytic block-tridiagonal Jacobian (Henyey, Forbes & Gould 1964;
+//! Kippenhahn, Weigert & Weiss 2012, ch. 12; Paxton et al. 2011 §6). Physics comes in
+//! through traits: [`kelvin_api::Eos`], [`kelvin_api::Opacity`] and the engine-side
+//! [`OuterBoundary`], [`CoreModel`], [`HostStar`], [`MassLoss`] (implemented by thin adapters
+//! over `kelvin-planet`, or by the stand-ins in [`testing`]).
 //!
 //! Entry points: [`evolve`] (one planet), [`evolve_with_checkpoints`] and [`resume`] (the
 //! same with exact restarts from a [`Checkpoint`]).

@@ -1,8 +1,8 @@
 //! The envelope model on its Lagrangian mesh, and the mesh function.
 //!
-//! Zones k = 0 (surface) … n−1 (base) in memory; zone 1 … N in output (MESA's order,
-//! ENGINE.md). Face quantities (ln r, L) belong to the top face of their zone; the face below
-//! zone n−1 is the core surface r = R_core, L = L_core.
+//! Zones k = 0 (surface) … n−1 (base) in memory; zone 1 … N in output (MESA's order, surface
+//! first; Paxton et al. 2011 §6). Face quantities (ln r, L) belong to the top face of their
+//! zone; the face below zone n−1 is the core surface r = R_core, L = L_core.
 
 use kelvin_api::constants::G_CGS;
 use serde::{Deserialize, Serialize};
@@ -89,7 +89,7 @@ impl Model {
 
 /// The mesh function y(q) = ln(1 + q/q₀) + w ln(1 + 1/q₀) q of the exterior envelope mass
 /// fraction q: zones are uniform in y, hence geometric (dm ∝ q₀ + q) near the surface and
-/// uniform in mass deep down (ENGINE.md, "Mesh and unknowns").
+/// uniform in mass deep down.
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct MeshFunction {
     /// q₀: exterior mass fraction below which zones stop shrinking.

@@ -2,7 +2,8 @@
 //!
 //! The real implementations live in `kelvin-planet`; they plug in through thin adapters that
 //! implement these traits. The engine orchestrates: physics modules never call each other
-//! (DESIGN.md §1), so the engine asks the host for fluxes and passes them on.
+//! (docs/decisions.md, "Workspace split by physics package"), so the engine asks the host for
+//! fluxes and passes them on.
 
 use crate::error::PhysicsError;
 use kelvin_api::{Composition, Eos, Opacity};

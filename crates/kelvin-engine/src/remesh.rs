@@ -1,9 +1,9 @@
 //! Mass removal from the top of the envelope and remeshing (split/merge).
 //!
-//! Mass loss (ENGINE.md "Mass loss"): with m measured from the centre as the Lagrangian
-//! coordinate, Δm = Ṁ Δt is taken from the outermost zones (whole zones first, then part of
-//! the next one), so every other zone keeps its mass and its s⁰. The removal is an exact
-//! subtraction of zone masses: Σ dm changes by Δm to round-off.
+//! Mass loss: with m measured from the centre as the Lagrangian coordinate, Δm = Ṁ Δt is
+//! taken from the outermost zones (whole zones first, then part of the next one), so every
+//! other zone keeps its mass and its s⁰. The removal is an exact subtraction of zone masses:
+//! Σ dm changes by Δm to round-off.
 //!
 //! Remeshing compares each zone with the ideal mesh ([`MeshFunction`]) at its exterior-mass
 //! position: a zone heavier than `remesh_split_ratio` ideal zones is split along the ideal
@@ -118,7 +118,7 @@ fn at((j, w): (usize, f64), v: &[f64]) -> f64 {
     v[j] + w * (v[j + 1] - v[j])
 }
 
-/// Newton's start after [`remove_mass`] and [`remesh`] (ENGINE.md "Mass loss"): each zone
+/// Newton's start after [`remove_mass`] and [`remesh`] (see the module docs): each zone
 /// takes the ln P and ln T that the last converged structure `old` had at the zone's new
 /// exterior mass (the column above it), interpolated linearly in ln(exterior mass) between
 /// zone centres. The outer layers of an envelope are set by the column above them
@@ -213,10 +213,10 @@ fn exterior_mass_of_faces(m: &Model) -> Vec<f64> {
 }
 
 /// Radii from the discrete mass-conservation rows, integrated outward from the core with
-/// the EOS density at each zone's (P, T): r_k³ = r_{k+1}³ + 3 dm_k / (4π ρ_k) (ENGINE.md,
-/// the structure equations). After [`remap_to_exterior_mass`] the zones' volumes then match
-/// their densities (kept radii gave mass-conservation rows of order one, even crossed
-/// faces). Returns false, with the radii left as they were, if the EOS fails at a zone.
+/// the EOS density at each zone's (P, T): r_k³ = r_{k+1}³ + 3 dm_k / (4π ρ_k) (row 0 of
+/// [`solver`]). After [`remap_to_exterior_mass`] the zones' volumes then match their
+/// densities (kept radii gave mass-conservation rows of order one, even crossed faces).
+/// Returns false, with the radii left as they were, if the EOS fails at a zone.
 pub fn radii_from_densities(model: &mut Model, phys: &Physics, comp: &Composition) -> bool {
     use std::f64::consts::PI;
     let n = model.n();

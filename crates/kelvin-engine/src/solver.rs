@@ -1,4 +1,5 @@
-//! Residuals, analytic Jacobian and Newton iteration of the Henyey scheme (ENGINE.md).
+//! Residuals, analytic Jacobian and Newton iteration of the Henyey scheme (Henyey, Forbes &
+//! Gould 1964; Kippenhahn, Weigert & Weiss 2012, ch. 12).
 //!
 //! Unknowns per zone k (surface k = 0): x_k = (ln r_k, L_k / L_s, ln P_k, ln T_k).
 //! Equations per zone (rows of block k):

@@ -217,7 +217,7 @@ pub struct Cms19Options {
     /// checksums are still recorded.
     pub verify_checksums: bool,
     /// Count the metals Z as helium, Y_eff = Y + Z (default true, as MESA does with SCvH;
-    /// DESIGN §3). When false, a composition with Z > 0 is an error.
+    /// docs/physics-params.md §5a). When false, a composition with Z > 0 is an error.
     pub metals_as_helium: bool,
 }
 

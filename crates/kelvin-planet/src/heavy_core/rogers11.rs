@@ -1,6 +1,6 @@
 //! Core mass–radius fits of CR16 §2.4 from the Rogers et al. (2011, ApJ 738, 59) models.
 //!
-//! CR16 quote (Earth units, M in M⊕, R in R⊕; DESIGN.md §3):
+//! CR16 quote (Earth units, M in M⊕, R in R⊕):
 //! - rocky (70 % silicate, 30 % Fe): R_c = 0.97 M_c^0.28;
 //! - ice–rock (67 % H₂O, 23 % silicate, 10 % Fe): R_c = 1.27 M_c^0.27.
 //!
