@@ -73,7 +73,8 @@ fn table2_cells_at_0p1_and_10_fearth_within_5_percent() {
 #[test]
 #[ignore = "known discrepancy: kelvin is +7.3 % above CR16 Table 2 at 1000 F⊕ (5.5 M⊕, 1 %); \
             insensitive to zoning and initial entropy, sensitive to the Guillot (2010) κ_v \
-            and the albedo (see the engine report)"]
+            and the albedo; why CR16's 1000 F⊕ radii cannot confirm it: docs/validation.md, \
+            'What the CR16 tables can and cannot confirm'"]
 fn table2_cell_at_1000_fearth_within_5_percent() {
     check_table2_cells(&[(1000.0, 5.5, 0.01)]);
 }

@@ -108,8 +108,8 @@ fn a_thick_envelope_is_not_stripped_by_the_last_wisp_shortcut_at_onset() {
 #[test]
 #[ignore = "not converged: 46.09 Myr at the defaults, 47.53 Myr with targets /4 (+3.1 %); each \
             halving adds ~0.7 Myr. Mass removal is split from the implicit thermal step, which \
-            re-heats the exposed gas within the step (docs/validation.md, Speed: 'A finding, not \
-            fixed')"]
+            re-heats the exposed gas within the step (docs/validation.md#engine-checks, 'Known \
+            limitation, not fixed')"]
 fn a_puffy_planets_stripping_age_converges_in_the_time_step() {
     let strip_age = |scale: f64| -> f64 {
         let mut cfg = mass_losing(1.5, 0.05, 0.15, 0.1);

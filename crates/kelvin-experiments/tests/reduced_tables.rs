@@ -86,7 +86,8 @@ fn reduced_table3_computed_and_within_5_percent_below_1000_fearth() {
 #[test]
 #[ignore = "known discrepancy: median 2.65 %, 95th percentile 8.3 % on these 12 cells \
             (0.1 F⊕: +1.4…+2.7 %, 10 F⊕: +2.0…+2.7 %, 1000 F⊕: +7.7…+8.6 %); the 1000 F⊕ \
-            thin layers, see docs/validation.md (CR16-lineage ablation)"]
+            thin layers, see docs/validation.md (Tables 2 and 3; 'What the CR16 tables can and \
+            cannot confirm')"]
 fn reduced_table2_within_the_accuracy_targets() {
     let s = summarize(&run(TABLE2, CoreChoice::Rocky, &[0.1, 10.0, 1000.0]));
     assert_eq!(s.computed, 12);

@@ -79,8 +79,9 @@ fn thin_envelope_at_1000_fearth_starts_cooling() {
 /// shooting search's 0.5 R_Hill, though inside the Roche lobe (0.70 R_Hill) and the
 /// evolution's bound limits. It must build, cool and reach 10 Gyr. Tolerance 40 %: kelvin's
 /// 1000 F⊕ radii exceed CR16's by an amount growing with f_env (5.5 M⊕: +11 % at 5 %,
-/// +16 % at 10 %; 8.5 M⊕: +14 % at 20 %), the known irradiated-atmosphere bias (Bond
-/// albedo 0, docs/validation.md), not the start.
+/// +16 % at 10 %; 8.5 M⊕: +14 % at 20 %, measured when the default Bond albedo was 0; the
+/// test runs today's defaults, A = 0.1), the known 1000 F⊕ offset (docs/validation.md, "What
+/// the CR16 tables can and cannot confirm"), not the start.
 #[test]
 fn cr16_cell_5p5_mearth_20_percent_1000_fearth_builds() {
     let (s, rec) = run(5.5, 0.2, 1000.0);

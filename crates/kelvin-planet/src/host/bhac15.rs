@@ -508,7 +508,8 @@ mod tests {
     /// and 0.3), which is what is asserted. Before log t = 8 no bound is asserted (the
     /// luminosity bump near the zero-age main sequence moves in age with mass and interpolation
     /// at fixed age smears it: up to 0.18 dex); all errors are printed
-    /// (`cargo test -- --nocapture`) and reported in docs/decisions.md.
+    /// (`cargo test -- --nocapture`); docs/decisions.md keeps the worst on log t 8–9.5,
+    /// 0.050 dex.
     #[test]
     fn leave_one_out_interpolation_error() {
         let all = tables();
