@@ -1154,9 +1154,9 @@ const FILES: [(&str, &str); 6] = [
     ("RHO_CRIT", include_str!("../data/scvh95/RHO_CRIT")),
     ("README.scvh", include_str!("../data/scvh95/README.scvh")),
 ];
-#[cfg(test)]
 /// SHA-256 checksums of the embedded SCvH95 tables (`sha256sum` format: digest, two spaces,
-/// file name under `data/scvh95/`); every table is checked against them when loaded.
+/// file name under `data/scvh95/`), checked by the test `embedded_tables_match_their_sha256sums`
+/// and recorded in every run's provenance.
 pub const SHA256SUMS: &str = include_str!("../data/scvh95/SHA256SUMS");
 
 /// Verifies `files` against a `sha256sum`-format list: every file listed, every hash equal.
