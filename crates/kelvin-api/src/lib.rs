@@ -8,6 +8,7 @@ pub mod composition;
 pub mod constants;
 pub mod docs;
 pub mod eos;
+pub mod irradiation;
 pub mod math;
 pub mod opacity;
 pub mod suggest;

@@ -796,9 +796,7 @@ fn with_tiny_core_cap<'a>(set: &Setup<'a>) -> Setup<'a> {
         return *set;
     }
     // T_eq⁴ = (1 − A) F / (4σ); R_Bondi = G M_p μ m_u / (2 k T_eq).
-    let t_eq_k = (set.f_bol * (1.0 - set.albedo) / (4.0 * kelvin_api::constants::SIGMA_SB_CGS))
-        .powf(0.25)
-        .max(1.0);
+    let t_eq_k = kelvin_api::irradiation::t_eq_k(set.f_bol, set.albedo).max(1.0);
     let r_bondi_cm = G_CGS * m_p * BONDI_MU * kelvin_api::constants::M_U_CGS
         / (2.0 * kelvin_api::constants::K_BOLTZMANN_CGS * t_eq_k);
     let cap_cm = (set.controls.initial_max_hill_fraction * set.r_hill_cm)

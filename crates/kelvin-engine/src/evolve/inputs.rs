@@ -78,7 +78,7 @@ impl<'a> Prepared<'a> {
         };
         let f_bol0 = f_bol(phys, &orbit, 0.0)?;
         // Radius cap of a bound initial model: a fraction of min(Hill, Bondi at T_eq).
-        let t_eq = (f_bol0 * (1.0 - spec.bond_albedo) / (4.0 * SIGMA_SB_CGS)).powf(0.25);
+        let t_eq = kelvin_api::irradiation::t_eq_k(f_bol0, spec.bond_albedo);
         let r_bondi = bondi_radius_cm(m_p, t_eq); // as Prepared::t_eq_k
         let r_max_other_cm = (controls.initial_max_bondi_fraction * r_bondi)
             .min(controls.initial_max_core_radii * r_core);
@@ -124,7 +124,7 @@ impl<'a> Prepared<'a> {
 
     /// Equilibrium temperature at age 0 [K] (the Bondi radius's temperature).
     pub(super) fn t_eq_k(&self) -> f64 {
-        (self.f_bol0 * (1.0 - self.run.spec.bond_albedo) / (4.0 * SIGMA_SB_CGS)).powf(0.25)
+        kelvin_api::irradiation::t_eq_k(self.f_bol0, self.run.spec.bond_albedo)
     }
 
     /// The set-up of an initial model of this planet at age 0.

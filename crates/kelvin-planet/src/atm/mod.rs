@@ -336,7 +336,7 @@ pub struct Photospheres {
 pub fn t_eq_from_flux(flux_erg_cm2_s: f64, bond_albedo: f64) -> Result<f64, AtmError> {
     let f = check("flux_erg_cm2_s", flux_erg_cm2_s, Req::NonNegative)?;
     let a = check("bond_albedo", bond_albedo, Req::UnitInterval)?;
-    Ok(((1.0 - a) * f / (4.0 * SIGMA_SB_CGS)).sqrt().sqrt())
+    Ok(kelvin_api::irradiation::t_eq_k(f, a))
 }
 
 /// T_int = (L / (4πσR²))^¼ \[K\] (Guillot 2010 §2; `l_erg_s` ≥ 0, `r_cm` > 0).
