@@ -272,15 +272,7 @@ fn out_dir(out: &Path) -> Result<(), ReproduceError> {
 }
 
 fn stop_counts(tracks: &[&Track]) -> String {
-    let mut stops: Vec<(String, usize)> = Vec::new();
-    for t in tracks {
-        let key = t.stop.split(':').next().unwrap_or("").to_string();
-        match stops.iter_mut().find(|(k, _)| *k == key) {
-            Some((_, n)) => *n += 1,
-            None => stops.push((key, 1)),
-        }
-    }
-    stops
+    crate::population::count_labels(tracks.iter().map(|t| t.stop.as_str()))
         .iter()
         .map(|(k, n)| format!("{k}: {n}"))
         .collect::<Vec<_>>()

@@ -512,14 +512,7 @@ pub fn summary_text(
         "cells the paper left blank that kelvin computed: {}",
         overall.computed_blank
     );
-    let mut stops: Vec<(String, usize)> = Vec::new();
-    for r in tracks {
-        let key = r.stop.split(':').next().unwrap_or("").to_string();
-        match stops.iter_mut().find(|(k, _)| *k == key) {
-            Some((_, n)) => *n += 1,
-            None => stops.push((key, 1)),
-        }
-    }
+    let stops = crate::population::count_labels(tracks.iter().map(|r| r.stop.as_str()));
     for (k, n) in &stops {
         let _ = writeln!(t, "tracks ending {k}: {n}");
     }

@@ -324,14 +324,7 @@ pub fn write_outputs(
             c.f_env
         );
     }
-    let mut stops: Vec<(String, usize)> = Vec::new();
-    for r in results {
-        let key = r.stop.split(':').next().unwrap_or("").to_string();
-        match stops.iter_mut().find(|(k, _)| *k == key) {
-            Some((_, n)) => *n += 1,
-            None => stops.push((key, 1)),
-        }
-    }
+    let stops = crate::population::count_labels(results.iter().map(|r| r.stop.as_str()));
     for (k, n) in &stops {
         let _ = writeln!(text, "runs ending {k}: {n}");
     }

@@ -14,7 +14,7 @@
 use kelvin::config::{Config, CoreChoice};
 use kelvin::physics::SharedTables;
 use kelvin_infer::model::{run_track, track_config};
-use kelvin_infer::rng::Rng;
+use kelvin_infer::rng::seeded;
 use kelvin_infer::{History, Measured, Observation, Options};
 use std::fmt::Write as _;
 use std::time::Instant;
@@ -115,7 +115,7 @@ fn run() -> Result<(), Box<dyn std::error::Error>> {
     base.planet.f_env = Some(0.01);
     base.planet.a_au = Some(0.1);
     let tables = SharedTables::load(&base)?;
-    let mut rng = Rng::new(seed);
+    let mut rng = seeded(seed);
     let mut csv = String::from(
         "i,a_au,core_mass_true,f0_true,age_true,radius_true,mass_true,f_env_true,radius_obs,mass_obs,age_obs,verdict,f_env_med,f_env_lo68,f_env_hi68,f_env_lo95,f_env_hi95,f0_med,f0_lo68,f0_hi68,f0_lo95,f0_hi95,cover68,cover95,cover68_f0,cover95_f0,max_check_err,wall_s\n",
     );
@@ -130,10 +130,10 @@ fn run() -> Result<(), Box<dyn std::error::Error>> {
     let t_all = Instant::now();
     while n_done < n && i < 4 * n {
         i += 1;
-        let a_au = (a_lo.ln() + rng.uniform() * (a_hi / a_lo).ln()).exp();
-        let mc = (2.0f64.ln() + rng.uniform() * 8.0f64.ln()).exp();
-        let f0 = (1e-4f64.ln() + rng.uniform() * (0.5f64 / 1e-4).ln()).exp();
-        let age = 1.0 + 9.0 * rng.uniform();
+        let a_au = (a_lo.ln() + rng.next_f64() * (a_hi / a_lo).ln()).exp();
+        let mc = (2.0f64.ln() + rng.next_f64() * 8.0f64.ln()).exp();
+        let f0 = (1e-4f64.ln() + rng.next_f64() * (0.5f64 / 1e-4).ln()).exp();
+        let age = 1.0 + 9.0 * rng.next_f64();
         let (z1, z2, z3) = (rng.normal(), rng.normal(), rng.normal());
         let obs0 = Observation {
             radius_rearth: Measured {

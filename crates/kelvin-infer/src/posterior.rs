@@ -9,7 +9,7 @@
 //! today's mass (when measured) and in age.
 
 use crate::model::{par_map, run_track, track_config, Axis, Emulator};
-use crate::rng::Rng;
+use crate::rng::SplitMix64 as Rng;
 use crate::{core_name, History, InferError, Observation, Options};
 use kelvin::config::CoreChoice;
 use kelvin::physics::SharedTables;
@@ -818,7 +818,7 @@ pub fn run(obs: &Observation, opts: &Options) -> Result<Inference, InferError> {
     }
     // Samples, core by core in proportion to the core probabilities.
     let tq = Instant::now();
-    let mut rng = Rng::new(opts.seed);
+    let mut rng = crate::rng::seeded(opts.seed);
     let mut samples = Vec::with_capacity(opts.n_samples);
     for (cr, post) in results.iter().zip(&posts) {
         let Some(c) = post else { continue };
@@ -900,13 +900,13 @@ fn draw(p: &Problem, c: &CorePosterior, n: usize, rng: &mut Rng) -> Vec<Sample> 
     let mut tries = 0;
     while out.len() < n && tries < 20 * n + 100 {
         tries += 1;
-        let u = rng.uniform() * acc;
+        let u = rng.next_f64() * acc;
         let cell = cum.partition_point(|&x| x < u).min(cum.len() - 1);
         let [i, j, k] = c.cells.unflat(cell);
         let x = [
-            c.cells.lo[0] + (i as f64 + rng.uniform()) * c.cells.width(0),
-            c.cells.lo[1] + (j as f64 + rng.uniform()) * c.cells.width(1),
-            c.cells.lo[2] + (k as f64 + rng.uniform()) * c.cells.width(2),
+            c.cells.lo[0] + (i as f64 + rng.next_f64()) * c.cells.width(0),
+            c.cells.lo[1] + (j as f64 + rng.next_f64()) * c.cells.width(1),
+            c.cells.lo[2] + (k as f64 + rng.next_f64()) * c.cells.width(2),
         ];
         let Some(e) = c.em.eval(x[0], x[1], x[2].ln()) else {
             continue;

@@ -14,6 +14,7 @@ pub mod run;
 pub mod rundir;
 pub use kelvin_api::suggest;
 
+pub use kelvin_api::math::rng;
 pub use kelvin_api::{constants, Composition, Eos, EosState, Opacity};
 pub use kelvin_eos as eos;
 pub use kelvin_grid as grid;

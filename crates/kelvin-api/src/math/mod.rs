@@ -1,6 +1,7 @@
 //! Numerical kernels shared by the physics crates and the solver.
 
 pub mod interp;
+pub mod rng;
 
 pub use interp::{
     bicubic_power_coefficients, cross_derivative_from_slopes, hermite_node, node_slopes,

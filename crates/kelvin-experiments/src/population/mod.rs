@@ -219,7 +219,8 @@ pub fn flux_for_teq_fearth(t_eq_k: f64) -> f64 {
     4.0 * SIGMA_SB_CGS * t_eq_k.powi(4) / F_EARTH_CGS
 }
 
-/// Counts of `labels`, in first-seen order.
+/// Counts of stop labels by their kind (the text before the first ':'), in first-seen order:
+/// the one stop count of every experiment's summary.
 pub fn count_labels<'a>(labels: impl IntoIterator<Item = &'a str>) -> Vec<(String, usize)> {
     let mut out: Vec<(String, usize)> = Vec::new();
     for l in labels {
@@ -288,36 +289,8 @@ pub(crate) fn interp(xs: &[f64], ys: &[f64], x: f64) -> Option<f64> {
     None
 }
 
-/// SplitMix64 (a 64-bit counter passed through an invertible mixing function): a small,
-/// self-contained generator, good enough to draw initial conditions. The same seed gives the
-/// same sequence on every platform.
-#[derive(Debug, Clone)]
-pub struct SplitMix64 {
-    state: u64,
-}
-
-impl SplitMix64 {
-    /// A generator from a seed.
-    pub fn new(seed: u64) -> Self {
-        Self { state: seed }
-    }
-    /// The next 64 random bits.
-    pub fn next_u64(&mut self) -> u64 {
-        self.state = self.state.wrapping_add(0x9E37_79B9_7F4A_7C15);
-        let mut z = self.state;
-        z = (z ^ (z >> 30)).wrapping_mul(0xBF58_476D_1CE4_E5B9);
-        z = (z ^ (z >> 27)).wrapping_mul(0x94D0_49BB_1331_11EB);
-        z ^ (z >> 31)
-    }
-    /// Uniform in [0, 1) with 53 random bits.
-    pub fn next_f64(&mut self) -> f64 {
-        (self.next_u64() >> 11) as f64 * (1.0 / (1u64 << 53) as f64)
-    }
-    /// Log-uniform in [lo, hi).
-    pub fn log_uniform(&mut self, lo: f64, hi: f64) -> f64 {
-        (lo.ln() + self.next_f64() * (hi.ln() - lo.ln())).exp()
-    }
-}
+/// The workspace's one generator (initial conditions of populations and the valley).
+pub use kelvin_api::math::rng::SplitMix64;
 
 /// One planet of an experiment grid.
 #[derive(Debug, Clone, Copy, PartialEq)]
