@@ -8,7 +8,7 @@ use crate::error::{EngineError, PhysicsError};
 use crate::initial::{self, Setup};
 use crate::physics::Physics;
 use crate::planet::{cr16_s_max_kb, PlanetSpec};
-use kelvin_api::constants::{M_EARTH_CGS, R_EARTH_CGS, SIGMA_SB_CGS};
+use kelvin_api::constants::{M_EARTH_CGS, R_EARTH_CGS};
 
 /// Per-run fixed quantities.
 pub(super) struct Run<'a> {

@@ -1,0 +1,117 @@
+//! Named sets of values (`preset = "NAME"`, `--preset NAME`), each with its sources, applied
+//! under a file's and the flags' own keys.
+
+use super::ConfigError;
+
+/// One value a preset sets.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct PresetSetting {
+    /// Section.
+    pub section: &'static str,
+    /// Key.
+    pub key: &'static str,
+    /// The value, as a TOML literal.
+    pub value: &'static str,
+    /// Where it comes from.
+    pub source: &'static str,
+}
+
+/// A named set of values applied before a file's and the flags' own keys.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct Preset {
+    /// Name (`preset = "NAME"`, `--preset NAME`).
+    pub name: &'static str,
+    /// What it is.
+    pub doc: &'static str,
+    /// The values it sets.
+    pub settings: &'static [PresetSetting],
+}
+
+/// Every preset.
+pub const PRESETS: &[Preset] = &[Preset {
+    name: "cr16_lineage",
+    doc: "the choices of public MESA drivers of the CR16 code lineage (physics_params.md §8): evidence about CR16's runs, not a fact about them",
+    settings: &[
+        PresetSetting {
+            section: "host",
+            key: "flux_unit",
+            value: "\"sun5800k\"",
+            source: "§8a: 5800 K Sun of R_sun = 6.9598e10 cm; 10 F_earth at 0.32 AU",
+        },
+        PresetSetting {
+            section: "atm",
+            key: "bond_albedo",
+            value: "0.1",
+            source: "§8a: one constant A = 0.1, folded into the day-side flux",
+        },
+        PresetSetting {
+            section: "atm",
+            key: "kappa_v_cm2_g",
+            value: "0.0033333333333333335",
+            source: "§8b: kappa_v = 1/300 cm^2 g^-1 (1/column depth)",
+        },
+        PresetSetting {
+            section: "atm",
+            key: "tau_boundary",
+            value: "0.6666666666666666",
+            source: "§8b: boundary factor b = 1, tau = 2/3",
+        },
+        PresetSetting {
+            section: "atm",
+            key: "thermal_opacity",
+            value: "\"rogers_seager10\"",
+            source: "§8b, §2d: kappa_IR = 10^-7.32 P^0.68 T^0.45 in the fixed-tau routine",
+        },
+        PresetSetting {
+            section: "planet",
+            key: "core_radius",
+            value: "\"lineage_v40\"",
+            source: "§8d: rocky core radius from the v40 table at P_ext = 10 Pa; the lineage's ice-rock table is not public, so other cores keep cr16_fits",
+        },
+        PresetSetting {
+            section: "escape",
+            key: "xuv",
+            value: "\"ribas05_unsaturated\"",
+            source: "§8c: 29.7 ((t + 1 Myr)/Gyr)^-1.23 (a/AU)^-2, no saturation",
+        },
+        PresetSetting {
+            section: "escape",
+            key: "formula",
+            value: "\"lineage_energy_limited\"",
+            source: "§8c: Mdot = eps pi F_XUV R_p^3/(G M_p)",
+        },
+    ],
+}];
+
+/// The preset named `name`, or a typed error naming the valid ones.
+pub fn preset(name: &str, origin: &str) -> Result<&'static Preset, ConfigError> {
+    PRESETS
+        .iter()
+        .find(|p| p.name == name)
+        .ok_or_else(|| ConfigError::UnknownPreset {
+            origin: origin.into(),
+            name: name.into(),
+            valid: PRESETS.iter().map(|p| p.name.to_string()).collect(),
+        })
+}
+
+impl Preset {
+    /// The preset's values as a TOML table of sections.
+    pub fn table(&self) -> Result<toml::Table, ConfigError> {
+        let mut out = toml::Table::new();
+        for s in self.settings {
+            let v: toml::Table =
+                toml::from_str(&format!("v = {}", s.value)).map_err(|e| ConfigError::Parse {
+                    origin: format!("preset {}", self.name),
+                    message: e.to_string(),
+                })?;
+            let sec = out
+                .entry(s.section)
+                .or_insert_with(|| toml::Value::Table(toml::Table::new()));
+            if let (toml::Value::Table(t), Some(v)) = (sec, v.get("v")) {
+                t.insert(s.key.into(), v.clone());
+            }
+        }
+        Ok(out)
+    }
+}

@@ -1,0 +1,112 @@
+//! Tests of reading, presets and defaults.
+use super::*;
+
+#[test]
+fn every_serialised_key_is_documented() {
+    let v = toml::Value::try_from(Config::default()).unwrap();
+    for (sec, fields) in sections() {
+        if let Some(t) = v.get(sec).and_then(|s| s.as_table()) {
+            for k in t.keys() {
+                assert!(
+                    fields.iter().any(|f| f.key == k),
+                    "[{sec}] {k} undocumented"
+                );
+            }
+        }
+    }
+}
+
+#[test]
+fn unknown_key_names_the_nearest_valid_one() {
+    let err = Config::from_toml_str("[planet]\nmass_mearht = 5\n", "t.toml").unwrap_err();
+    let msg = err.to_string();
+    assert!(
+        msg.contains("mass_mearht") && msg.contains("mass_mearth"),
+        "{msg}"
+    );
+    let err = Config::from_toml_str("[plante]\n", "t.toml").unwrap_err();
+    assert!(err.to_string().contains("did you mean `planet`"), "{err}");
+}
+
+#[test]
+fn wrong_type_is_a_parse_error_with_position() {
+    let err = Config::from_toml_str("[planet]\nmass_mearth = \"heavy\"\n", "t.toml").unwrap_err();
+    assert!(matches!(err, ConfigError::Parse { .. }), "{err}");
+}
+
+#[test]
+fn preset_sets_values_and_explicit_keys_win() {
+    let c = Config::from_toml_str(
+        "preset = \"cr16_lineage\"\n[atm]\nbond_albedo = 0.3\n",
+        "t.toml",
+    )
+    .unwrap();
+    assert_eq!(c.preset.as_deref(), Some("cr16_lineage"));
+    assert_eq!(c.atm.bond_albedo, 0.3);
+    assert_eq!(c.atm.kappa_v_cm2_g, 1.0 / 300.0);
+    assert_eq!(c.atm.thermal_opacity, ThermalOpacity::RogersSeager10);
+    assert_eq!(c.host.flux_unit, SunUnit::Sun5800K);
+    assert_eq!(c.planet.core_radius, CoreRadiusRelation::LineageV40);
+    assert_eq!(c.escape.xuv, XuvHistory::Ribas05Unsaturated);
+    assert_eq!(c.escape.formula, EscapeFormula::LineageEnergyLimited);
+    assert_eq!(c.escape.efficiency, EscapeConfig::default().efficiency);
+    // --preset on its own, and over a file without one.
+    let d = Config::from_preset("cr16_lineage").unwrap();
+    assert_eq!(d.atm.bond_albedo, 0.1);
+    let e =
+        Config::from_toml_str_with_preset("[atm]\nbond_albedo = 0.2\n", "t", Some("cr16_lineage"))
+            .unwrap();
+    assert_eq!(
+        (e.atm.bond_albedo, e.host.flux_unit),
+        (0.2, SunUnit::Sun5800K)
+    );
+    // Without a preset nothing changes.
+    assert_eq!(Config::from_toml_str("", "t").unwrap(), Config::default());
+}
+
+#[test]
+fn preset_keys_are_documented_and_parse() {
+    for p in PRESETS {
+        p.table().unwrap();
+        for s in p.settings {
+            let (_, fields) = sections()
+                .into_iter()
+                .find(|(n, _)| *n == s.section)
+                .unwrap();
+            assert!(
+                fields.iter().any(|f| f.key == s.key),
+                "{}.{}",
+                s.section,
+                s.key
+            );
+            assert!(defaults_toml().contains(s.source));
+        }
+    }
+}
+
+#[test]
+fn resolved_config_with_preset_round_trips() {
+    let c = Config::from_preset("cr16_lineage").unwrap();
+    let text = toml::to_string(&c).unwrap();
+    assert_eq!(Config::from_toml_str(&text, "t").unwrap(), c);
+}
+
+#[test]
+fn unknown_preset_names_the_valid_ones() {
+    let err = Config::from_toml_str("preset = \"cr17\"\n", "t.toml").unwrap_err();
+    assert!(matches!(err, ConfigError::UnknownPreset { .. }), "{err}");
+    assert!(err.to_string().contains("cr16_lineage"), "{err}");
+    let err = Config::from_preset("nope").unwrap_err();
+    assert!(err.to_string().contains("cr16_lineage"), "{err}");
+    let err = Config::from_toml_str("preset = 3\n", "t.toml").unwrap_err();
+    assert!(
+        matches!(err, ConfigError::Invalid { key: "preset", .. }),
+        "{err}"
+    );
+}
+
+#[test]
+fn unknown_core_is_refused() {
+    let err = Config::from_toml_str("[planet]\ncore = \"granite\"\n", "t.toml").unwrap_err();
+    assert!(err.to_string().contains("granite"), "{err}");
+}
