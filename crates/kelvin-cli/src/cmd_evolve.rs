@@ -2,7 +2,7 @@
 
 use clap::{Args, ValueEnum};
 use indicatif::{ProgressBar, ProgressStyle};
-use kelvin::config::{set_dotted, Config};
+use kelvin::config::{parse_choice, set_dotted, Config, CoreChoice};
 use kelvin::physics::SharedTables;
 use kelvin::run::{evolve_to_dir, resume_to_dir, RunOutput};
 use std::io::IsTerminal;
@@ -40,8 +40,8 @@ pub struct EvolveArgs {
     #[arg(long)]
     pub flux_fearth: Option<f64>,
     /// Core composition: rocky, icerock or icerock5050.
-    #[arg(long)]
-    pub core: Option<String>,
+    #[arg(long, value_parser = |s: &str| parse_choice::<CoreChoice>("planet", "core", s))]
+    pub core: Option<CoreChoice>,
     /// Stop at this age [Gyr].
     #[arg(long)]
     pub age_gyr: Option<f64>,
@@ -90,7 +90,10 @@ pub fn config_from(a: &EvolveArgs) -> Result<Config, Box<dyn std::error::Error>>
         ("planet.f_env", float(a.f_env)),
         ("planet.a_au", float(a.a_au)),
         ("planet.flux_fearth", float(a.flux_fearth)),
-        ("planet.core", a.core.clone().map(toml::Value::String)),
+        (
+            "planet.core",
+            a.core.map(toml::Value::try_from).transpose()?,
+        ),
         ("run.age_gyr", float(a.age_gyr)),
         (
             "run.mass_loss",
@@ -114,13 +117,9 @@ pub fn config_from(a: &EvolveArgs) -> Result<Config, Box<dyn std::error::Error>>
         ("host.luminosity_lsun", float(a.host_lsun)),
         ("host.mass_msun", float(a.host_msun)),
     ];
-    let mut origin = origin;
     for (key, value) in flags {
         if let Some(v) = value {
             set_dotted(&mut table, key, v, "<flags>")?;
-            if a.config.is_some() && !origin.ends_with(" with flags") {
-                origin.push_str(" with flags");
-            }
         }
     }
     let cfg = Config::from_table_with_preset(table, &origin, a.preset.as_deref())?;
