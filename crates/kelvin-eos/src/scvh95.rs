@@ -1154,7 +1154,6 @@ const FILES: [(&str, &str); 6] = [
     ("RHO_CRIT", include_str!("../data/scvh95/RHO_CRIT")),
     ("README.scvh", include_str!("../data/scvh95/README.scvh")),
 ];
-#[cfg(test)]
 /// SHA-256 checksums of the embedded SCvH95 tables (`sha256sum` format: digest, two spaces,
 /// file name under `data/scvh95/`); every table is checked against them when loaded.
 pub const SHA256SUMS: &str = include_str!("../data/scvh95/SHA256SUMS");
