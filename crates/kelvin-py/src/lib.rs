@@ -10,7 +10,7 @@ use kelvin::config::{sections, Config};
 use kelvin::grid::{merge, run_grid, GridSpec, GridTable, RunOptions, RunPoint, RunResult};
 use kelvin::gridrun::{point_config, run_point, validate_spec};
 use kelvin::physics::{BuildError, SharedTables};
-use kelvin::run::{evolve_to_dir, RunError};
+use kelvin::run::{evolve_and_write, RunError};
 use kelvin::rundir::StagedRunDir;
 use pyo3::exceptions::{PyOSError, PyRuntimeError, PyValueError};
 use pyo3::prelude::*;
@@ -325,43 +325,187 @@ fn config_json(text: &str, origin: &str) -> PyResult<String> {
     serde_json::to_string(&cfg).map_err(|e| ConfigError::new_err(e.to_string()))
 }
 
-/// Evolves the planet of a resolved configuration and writes its run directory `out` (the
-/// CLI's `evolve_to_dir`); returns the summary. The GIL is released during the run.
+/// Evolves the planet of a resolved configuration and returns its track, held in memory
+/// ([`kelvin::track::evolve_track`]): nothing is written. With `out`, the run directory is
+/// written there as `kelvin evolve --out` writes it ([`kelvin::run::evolve_and_write`]:
+/// staged, checkpointed while the run goes) and the same track is returned. The GIL is
+/// released during the run.
 #[pyfunction]
-fn evolve_dir<'py>(
-    py: Python<'py>,
+#[pyo3(signature = (config_toml, out=None, overwrite=false))]
+fn evolve_track(
+    py: Python<'_>,
     config_toml: &str,
-    out: PathBuf,
+    out: Option<PathBuf>,
     overwrite: bool,
-) -> PyResult<Bound<'py, PyDict>> {
+) -> PyResult<TrackData> {
     let mut cfg = Config::from_toml_str(config_toml, "<resolved config>")
         .map_err(|e| ConfigError::new_err(e.to_string()))?;
-    cfg.run.out = out;
-    cfg.run.overwrite = overwrite;
-    let result = py.allow_threads(|| {
+    if let Some(out) = &out {
+        cfg.run.out = out.clone();
+        cfg.run.overwrite = overwrite;
+    }
+    let track = py.allow_threads(|| {
         guarded(|| {
             let tables = SharedTables::load(&cfg).map_err(|e| match e {
                 kelvin::physics::PhysicsError::Config(c) => Failure::Config(c.to_string()),
                 other => Failure::Physics(other.to_string()),
             })?;
-            evolve_to_dir(&cfg, &tables, None).map_err(run_failure)
+            match out {
+                Some(_) => evolve_and_write(&cfg, &tables, None).map(|(t, _)| t),
+                None => kelvin::track::evolve_track(&cfg, &tables, None),
+            }
+            .map_err(run_failure)
         })
     })?;
-    let s = &result.summary;
-    let d = PyDict::new(py);
-    d.set_item("stop_reason", s.stop.label())?;
-    d.set_item("stop_detail", format!("{:?}", s.stop))?;
-    d.set_item("stop_description", kelvin::run::describe_stop(&s.stop))?;
-    d.set_item("steps", s.steps)?;
-    d.set_item("retries", s.retries)?;
-    d.set_item("newton_iterations", s.newton_iterations)?;
-    d.set_item("mass_lost_g", s.mass_lost_g)?;
-    d.set_item("initial_entropy_kb", s.initial_entropy_kb)?;
-    d.set_item("wall_time_s", s.wall_time_s)?;
-    d.set_item("history_rows", result.history_rows)?;
-    d.set_item("profiles", result.profiles)?;
-    d.set_item("non_finite_values", result.non_finite_values)?;
-    Ok(d)
+    Ok(TrackData(track))
+}
+
+/// A track in memory (`kelvin::track::Track`): its history as numpy arrays, profiles,
+/// summary, stop reason, header, and the run directory written from it.
+#[pyclass(frozen, module = "kelvin._kelvin")]
+struct TrackData(kelvin::track::Track);
+
+/// A column's numbers as the CSV gives them back: non-finite values as NaN.
+fn csv_floats(v: &[f64]) -> Vec<f64> {
+    v.iter()
+        .map(|&x| if x.is_finite() { x } else { f64::NAN })
+        .collect()
+}
+
+/// Table cells, one column each, as numpy arrays (integers int64, reals float64 with
+/// non-finite values as NaN) or lists of str.
+fn cell_columns<'py>(
+    py: Python<'py>,
+    names: &[&str],
+    rows: &[Vec<kelvin::io::Cell>],
+) -> PyResult<Bound<'py, PyList>> {
+    use kelvin::io::Cell;
+    use numpy::IntoPyArray;
+    let out = PyList::empty(py);
+    for (k, name) in names.iter().enumerate() {
+        let cells = rows.iter().filter_map(|r| r.get(k));
+        let col: Bound<'py, PyAny> = match rows.first().and_then(|r| r.get(k)) {
+            Some(Cell::I(_)) => cells
+                .map(|c| match c {
+                    Cell::I(i) => *i,
+                    _ => 0,
+                })
+                .collect::<Vec<i64>>()
+                .into_pyarray(py)
+                .into_any(),
+            Some(Cell::S(_)) => PyList::new(
+                py,
+                cells
+                    .map(|c| match c {
+                        Cell::S(s) => s.clone(),
+                        _ => String::new(),
+                    })
+                    .collect::<Vec<String>>(),
+            )?
+            .into_any(),
+            _ => cells
+                .map(|c| match c {
+                    Cell::F(x) if x.is_finite() => *x,
+                    _ => f64::NAN,
+                })
+                .collect::<Vec<f64>>()
+                .into_pyarray(py)
+                .into_any(),
+        };
+        out.append((*name, col))?;
+    }
+    Ok(out)
+}
+
+#[pymethods]
+impl TrackData {
+    /// The history: (name, column) pairs in history.csv's order; integer columns as int64
+    /// arrays, real ones as float64 arrays (non-finite values as NaN, as history.csv writes
+    /// them), text as lists of str. Built from the columns in memory.
+    fn history<'py>(&self, py: Python<'py>) -> PyResult<Bound<'py, PyList>> {
+        use kelvin::track::Column;
+        use numpy::IntoPyArray;
+        let h = self.0.history();
+        let out = PyList::empty(py);
+        for (name, c) in h.names().iter().zip(h.columns()) {
+            let col: Bound<'py, PyAny> = match c {
+                Column::Real(v) => csv_floats(v).into_pyarray(py).into_any(),
+                Column::Count(v) => v
+                    .iter()
+                    .map(|&x| x as i64)
+                    .collect::<Vec<i64>>()
+                    .into_pyarray(py)
+                    .into_any(),
+                Column::Text(v) => PyList::new(py, v)?.into_any(),
+            };
+            out.append((*name, col))?;
+        }
+        Ok(out)
+    }
+
+    /// Number of profiles.
+    fn profile_count(&self) -> usize {
+        self.0.profiles().len()
+    }
+
+    /// Profile `i` (0-based): (model_number, star_age, [(name, column)]) with the columns of
+    /// profile<N>.data (integers int64, reals float64 with non-finite values as NaN).
+    fn profile<'py>(
+        &self,
+        py: Python<'py>,
+        i: usize,
+    ) -> PyResult<(usize, f64, Bound<'py, PyList>)> {
+        let p =
+            self.0.profiles().get(i).ok_or_else(|| {
+                pyo3::exceptions::PyIndexError::new_err(format!("no profile {i}"))
+            })?;
+        let rows = kelvin::run::profile_cells(p);
+        let cols = cell_columns(py, kelvin::run::PROFILE_COLUMNS, &rows)?;
+        Ok((p.model_number, p.star_age, cols))
+    }
+
+    /// The summary: stop_reason, stop_detail, stop_description, steps, retries,
+    /// newton_iterations, mass_lost_g, initial_entropy_kb, wall_time_s, history_rows, profiles.
+    fn summary<'py>(&self, py: Python<'py>) -> PyResult<Bound<'py, PyDict>> {
+        let s = self.0.summary();
+        let d = PyDict::new(py);
+        d.set_item("stop_reason", s.stop.label())?;
+        d.set_item("stop_detail", format!("{:?}", s.stop))?;
+        d.set_item("stop_description", kelvin::run::describe_stop(&s.stop))?;
+        d.set_item("steps", s.steps)?;
+        d.set_item("retries", s.retries)?;
+        d.set_item("newton_iterations", s.newton_iterations)?;
+        d.set_item("mass_lost_g", s.mass_lost_g)?;
+        d.set_item("initial_entropy_kb", s.initial_entropy_kb)?;
+        d.set_item("wall_time_s", s.wall_time_s)?;
+        d.set_item("history_rows", self.0.len())?;
+        d.set_item("profiles", self.0.profiles().len())?;
+        Ok(d)
+    }
+
+    /// history.csv's header lines as (name, value text) pairs, in order.
+    fn header(&self) -> Vec<(String, String)> {
+        self.0
+            .provenance()
+            .header
+            .iter()
+            .map(|(n, c)| (n.clone(), kelvin::io::csv_text(c)))
+            .collect()
+    }
+
+    /// Writes the run directory `kelvin evolve --out DIR` writes, from the track in memory,
+    /// whole or not at all (GIL released).
+    fn write(&self, py: Python<'_>, dir: PathBuf, overwrite: bool) -> PyResult<()> {
+        py.allow_threads(|| {
+            guarded(|| {
+                self.0
+                    .write_dir(&dir, overwrite)
+                    .map(|_| ())
+                    .map_err(run_failure)
+            })
+        })?;
+        Ok(())
+    }
 }
 
 /// Writes the run directory `src` to `dst` through the facade's staged (atomic) run
@@ -629,7 +773,8 @@ fn axis_value(v: &toml::Value) -> Result<kelvin::grid::AxisValue, String> {
 }
 
 /// A population: every planet (a dict of config keys, the same keys for all) with the shared
-/// configuration `base`, sampled at `ages_gyr`, as a grid table whose axis columns are the
+/// configuration `base`, sampled at `ages_gyr` (`None`: at the end of each planet's run, its
+/// `run.age_gyr`), as a grid table whose axis columns are the
 /// planets' keys and whose run ids are `offset + index`. Each planet is a one-run grid
 /// (`kelvin grid` semantics: validated before anything runs, a failed run is a row); the
 /// planets run on `jobs` threads with the GIL released. Returns the CSV text.
@@ -640,7 +785,7 @@ fn population_csv(
     py: Python<'_>,
     base: Bound<'_, PyDict>,
     planets: Vec<Bound<'_, PyDict>>,
-    ages_gyr: Vec<f64>,
+    ages_gyr: Option<Vec<f64>>,
     columns: Vec<String>,
     jobs: Option<usize>,
     timing: bool,
@@ -650,20 +795,23 @@ fn population_csv(
 ) -> PyResult<String> {
     use kelvin::grid::GridRow;
     let shared = table_from_dict(&base, "population config")?;
-    let mut sample = toml::Table::new();
-    sample.insert(
-        "ages_gyr".into(),
-        toml::Value::Array(ages_gyr.iter().map(|a| toml::Value::Float(*a)).collect()),
-    );
-    sample.insert(
-        "columns".into(),
-        toml::Value::Array(
-            columns
-                .iter()
-                .map(|c| toml::Value::String(c.clone()))
-                .collect(),
-        ),
-    );
+    let sample = |ages: &[f64]| {
+        let mut sample = toml::Table::new();
+        sample.insert(
+            "ages_gyr".into(),
+            toml::Value::Array(ages.iter().map(|a| toml::Value::Float(*a)).collect()),
+        );
+        sample.insert(
+            "columns".into(),
+            toml::Value::Array(
+                columns
+                    .iter()
+                    .map(|c| toml::Value::String(c.clone()))
+                    .collect(),
+            ),
+        );
+        sample
+    };
     let mut keys: Option<Vec<String>> = None;
     let mut specs = Vec::with_capacity(planets.len());
     let mut values = Vec::with_capacity(planets.len());
@@ -699,9 +847,19 @@ fn population_csv(
         }
         let mut cfg = shared.clone();
         merge_tables(&mut cfg, own);
+        let ages = match &ages_gyr {
+            Some(a) => a.clone(),
+            // the end of this planet's run: its configuration's run.age_gyr
+            None => vec![
+                Config::from_table(cfg.clone(), &format!("planet {id}"))
+                    .map_err(|e| ConfigError::new_err(e.to_string()))?
+                    .run
+                    .age_gyr,
+            ],
+        };
         let mut doc = toml::Table::new();
         doc.insert("base".into(), toml::Value::Table(cfg));
-        doc.insert("sample".into(), toml::Value::Table(sample.clone()));
+        doc.insert("sample".into(), toml::Value::Table(sample(&ages)));
         let text = toml::to_string(&doc).map_err(|e| ConfigError::new_err(e.to_string()))?;
         let spec = GridSpec::from_toml_str(&text, &format!("planet {id}"))
             .map_err(|e| PyErr::from(grid_failure(e)))?;
@@ -996,7 +1154,8 @@ fn _kelvin(m: &Bound<'_, PyModule>) -> PyResult<()> {
     m.add("RunDirError", py.get_type::<RunDirError>())?;
     m.add_function(wrap_pyfunction!(resolve_config, m)?)?;
     m.add_function(wrap_pyfunction!(config_json, m)?)?;
-    m.add_function(wrap_pyfunction!(evolve_dir, m)?)?;
+    m.add_function(wrap_pyfunction!(evolve_track, m)?)?;
+    m.add_class::<TrackData>()?;
     m.add_function(wrap_pyfunction!(copy_run, m)?)?;
     m.add_function(wrap_pyfunction!(grid_toml, m)?)?;
     m.add_class::<Progress>()?;

@@ -2,6 +2,7 @@
 
 import json
 import shutil
+from pathlib import Path
 
 import pandas as pd
 import pytest
@@ -130,3 +131,69 @@ def test_evolve_releases_the_gil_for_threads():
         par = list(ex.map(lambda k: kelvin.evolve(**k), keys))
     for k, t in zip(keys, par):
         pd.testing.assert_frame_equal(t.history, kelvin.evolve(**k).history, check_exact=True)
+
+
+def _listing(d):
+    return sorted(str(p.relative_to(d)) for p in d.rglob("*"))
+
+
+def test_evolve_without_out_writes_nothing(tmp_path, monkeypatch):
+    import tempfile
+
+    cwd = tmp_path / "cwd"
+    cwd.mkdir()
+    monkeypatch.chdir(cwd)
+    tmp = Path(tempfile.gettempdir())
+    before = sorted(p.name for p in tmp.iterdir())
+    t = kelvin.evolve(mass_mearth=5, f_env=0.02, flux_fearth=10, age_gyr=0.1, mass_loss=False)
+    assert t.run_dir is None
+    assert len(t.history) > 2 and len(t.profiles) >= 2
+    assert _listing(cwd) == []
+    assert sorted(p.name for p in tmp.iterdir()) == before
+    # the run directory is written only when asked
+    t.write(cwd / "r")
+    assert (cwd / "r/history.csv").is_file() and (cwd / "r/checkpoint.bin").is_file()
+
+
+def test_in_memory_track_equals_its_run_directory(tmp_path, repo):
+    keys = dict(mass_mearth=4, f_env=0.02, flux_fearth=100, age_gyr=1, mass_loss=True)
+    mem = kelvin.evolve(**keys)
+    disk = kelvin.evolve(**keys, out=tmp_path / "out")
+    assert disk.run_dir == tmp_path / "out"
+    back = kelvin.read_run(tmp_path / "out")
+    # columns, dtypes and every value, exactly (NaN where history.csv writes NaN)
+    pd.testing.assert_frame_equal(mem.history, back.history, check_exact=True)
+    pd.testing.assert_frame_equal(disk.history, back.history, check_exact=True)
+    assert list(mem.history.dtypes) == list(back.history.dtypes)
+    assert mem.header == back.header
+    assert mem.stop_reason == back.stop_reason
+    for k in ("steps", "retries", "newton_iterations", "mass_lost_g", "initial_entropy_kb"):
+        assert mem.summary[k] == back.summary[k], k
+    assert len(mem.profiles) == len(back.profiles)
+    sentinels = 0
+    for a, b in zip(mem.profiles, back.profiles):
+        # the MESA files write a non-finite number as -1e99, the track in memory as NaN
+        fill = b == -1e99
+        sentinels += int(fill.to_numpy().sum())
+        assert a.isna().equals(fill)
+        pd.testing.assert_frame_equal(a, b.mask(fill), check_exact=True)
+    assert sentinels > 0  # (the surface face has no gradient): the NaN case is exercised
+    # written from memory: the same files and bytes as the run written with out=
+    mem.write(tmp_path / "w")
+    assert _files(tmp_path / "w") == _files(tmp_path / "out")
+    for f in SAME_BYTES + _profile_names(tmp_path / "out"):
+        assert (tmp_path / "w" / f).read_bytes() == (tmp_path / "out" / f).read_bytes(), f
+
+
+def test_population_at_the_run_age_without_sample_ages():
+    planets = pd.DataFrame({"mass_mearth": [4.0, 6.0], "f_env": [0.02, 0.03], "flux_fearth": [30.0, 30.0]})
+    df = kelvin.population(planets, age_gyr=1, mass_loss=False, progress=False, timing=False)
+    assert list(df["age_gyr"]) == [1.0, 1.0]
+    assert list(df["status"]) == ["ok", "ok"]
+    # sampled at the end of the run: the last history row of the same planet
+    t = kelvin.evolve(mass_mearth=6.0, f_env=0.03, flux_fearth=30.0, age_gyr=1, mass_loss=False)
+    assert t.history["star_age"].iloc[-1] == 1.0e9
+    assert df["radius_rearth"].iloc[1] == t.history["radius_rearth"].iloc[-1]
+    # an age given past the run's end is still refused
+    with pytest.raises(kelvin.ConfigError, match="past the run's end"):
+        kelvin.population(planets, ages_gyr=[1.0, 5.0], age_gyr=1, progress=False)

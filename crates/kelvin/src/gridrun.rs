@@ -4,6 +4,7 @@
 use crate::config::{Config, ConfigError};
 use crate::physics::SharedTables;
 use crate::run::{evolve_in_memory, history_values};
+use crate::track::{interpolate, Brackets};
 use kelvin_engine::{HistoryRow, Observer};
 use kelvin_grid::{GridSpec, RunPoint, RunResult};
 
@@ -57,26 +58,15 @@ pub fn validate_spec(spec: &GridSpec) -> Result<(), kelvin_grid::GridError> {
 }
 
 /// A run observer that keeps the two history rows bracketing each requested age, so that a
-/// track can be read at given ages (grids, experiments, inference).
+/// track can be read at given ages (grids, experiments, inference). [`crate::track::Track::at`]
+/// samples a track in memory by the same rule and arithmetic.
 pub struct Sampler {
-    ages_yr: Vec<f64>,
-    prev: Option<HistoryRow>,
-    /// Per age: the row just before (or at) it and the first row after it.
-    found: Vec<Option<(HistoryRow, HistoryRow)>>,
-    last: Option<HistoryRow>,
+    brackets: Brackets<HistoryRow>,
 }
 
 impl Observer for Sampler {
     fn on_step(&mut self, row: &HistoryRow) {
-        if let Some(prev) = &self.prev {
-            for (i, &a) in self.ages_yr.iter().enumerate() {
-                if self.found[i].is_none() && prev.star_age <= a && row.star_age >= a {
-                    self.found[i] = Some((prev.clone(), row.clone()));
-                }
-            }
-        }
-        self.prev = Some(row.clone());
-        self.last = Some(row.clone());
+        self.brackets.push(row.star_age, row);
     }
 }
 
@@ -84,33 +74,21 @@ impl Sampler {
     /// A sampler for the given ages [yr].
     pub fn new(ages_yr: Vec<f64>) -> Self {
         Self {
-            found: vec![None; ages_yr.len()],
-            ages_yr,
-            prev: None,
-            last: None,
+            brackets: Brackets::new(ages_yr),
         }
     }
 
     /// Every numeric history value at requested age `i`, interpolated in ln(age) between the
     /// bracketing rows; `None` if the run did not reach that age.
     pub fn values_at(&self, i: usize) -> Option<Vec<(String, f64)>> {
-        let (r0, r1) = self.found.get(i)?.as_ref()?;
-        let a = self.ages_yr[i];
-        let w = if r1.star_age > r0.star_age && r0.star_age > 0.0 {
-            (a.ln() - r0.star_age.ln()) / (r1.star_age.ln() - r0.star_age.ln())
-        } else {
-            1.0
-        };
-        Some(interpolate(&history_values(r0), &history_values(r1), w))
+        let (r0, r1, w) = self.brackets.at(i)?;
+        Some(
+            interpolate(&history_values(r0), &history_values(r1), w)
+                .into_iter()
+                .map(|(n, v)| (n.to_string(), v))
+                .collect(),
+        )
     }
-}
-
-/// Linear interpolation in ln(age) between two history rows.
-fn interpolate(a: &[(&'static str, f64)], b: &[(&'static str, f64)], w: f64) -> Vec<(String, f64)> {
-    a.iter()
-        .zip(b)
-        .map(|((n, x), (_, y))| (n.to_string(), x + w * (y - x)))
-        .collect()
 }
 
 /// Evolves one grid point and samples its history.

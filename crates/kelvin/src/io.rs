@@ -203,6 +203,14 @@ fn push_csv(out: &mut String, c: &Cell) {
     }
 }
 
+/// A cell as history.csv writes it (header values and data: 17 significant digits,
+/// `NaN` for a non-finite number, strings quoted when they hold a comma or a quote).
+pub fn csv_text(c: &Cell) -> String {
+    let mut s = String::new();
+    push_csv(&mut s, c);
+    s
+}
+
 impl Table {
     fn check(&self, what: &str) -> Result<(), OutputError> {
         for (row, r) in self.rows.iter().enumerate() {

@@ -12,6 +12,7 @@ pub mod io;
 pub mod physics;
 pub mod run;
 pub mod rundir;
+pub mod track;
 pub use kelvin_api::suggest;
 
 pub use kelvin_api::{constants, Composition, Eos, EosState, Opacity};

@@ -5,6 +5,7 @@ use crate::config::Config;
 use crate::io::{profiles_index, write_atomic, Cell, OutputError, Table};
 use crate::physics::{build_run, BuildError, SharedTables};
 use crate::rundir::StagedRunDir;
+use crate::track::{History, Provenance, Track};
 use kelvin_api::constants::M_EARTH_CGS;
 use kelvin_engine::{HistoryRow, Observer, Profile, RunSummary};
 use std::path::{Path, PathBuf};
@@ -132,7 +133,7 @@ pub const HISTORY_COLUMNS: &[&str] = &[
 ];
 
 /// The cells of one history row, in [`HISTORY_COLUMNS`] order.
-fn history_cells(r: &HistoryRow) -> Vec<Cell> {
+pub(crate) fn history_cells(r: &HistoryRow) -> Vec<Cell> {
     use kelvin_api::constants::{L_SUN_CGS, M_SUN_CGS, R_EARTH_CGS, R_SUN_CGS};
     vec![
         Cell::I(r.model_number as i64),
@@ -206,7 +207,8 @@ pub const PROFILE_COLUMNS: &[&str] = &[
     "convective",
 ];
 
-fn profile_table(p: &Profile, header: &[(String, Cell)]) -> Table {
+/// The rows of a profile's table (profile<N>.data), in [`PROFILE_COLUMNS`] order.
+pub fn profile_cells(p: &Profile) -> Vec<Vec<Cell>> {
     use kelvin_api::constants::{L_SUN_CGS, M_SUN_CGS, R_EARTH_CGS, R_SUN_CGS};
     use std::f64::consts::LN_10;
     let n = p.zone.len();
@@ -232,6 +234,12 @@ fn profile_table(p: &Profile, header: &[(String, Cell)]) -> Table {
             Cell::I(i64::from(p.convective.get(k).copied().unwrap_or(false))),
         ]);
     }
+    rows
+}
+
+fn profile_table(p: &Profile, header: &[(String, Cell)]) -> Table {
+    let rows = profile_cells(p);
+    let n = rows.len();
     let mut h = header.to_vec();
     h.push(("model_number".into(), Cell::I(p.model_number as i64)));
     h.push(("star_age".into(), Cell::F(p.star_age)));
@@ -243,13 +251,14 @@ fn profile_table(p: &Profile, header: &[(String, Cell)]) -> Table {
     }
 }
 
-/// Collects history rows and profiles in memory; files are written when the run ends, so an
-/// interrupted run never leaves a partial history that could be taken for a result.
+/// Collects the history (as columns) and profiles in memory; files are written when the run
+/// ends, so an interrupted run never leaves a partial history that could be taken for a
+/// result.
 ///
 /// Profiles are taken at the initial model, at every decade of age (10⁶, 10⁷, … yr) and at
 /// the requested final age.
 struct Collector<'a> {
-    rows: Vec<HistoryRow>,
+    history: History,
     profiles: Vec<Profile>,
     progress: Option<&'a dyn Fn(&HistoryRow)>,
     /// Ages [yr] at which a profile is taken (the first model at or past each), ascending.
@@ -258,6 +267,8 @@ struct Collector<'a> {
     checkpoint_path: Option<PathBuf>,
     /// The first checkpoint that could not be written (the run goes on; reported at the end).
     checkpoint_error: Option<OutputError>,
+    /// The run's final (complete) checkpoint, serialised.
+    final_checkpoint: Option<Vec<u8>>,
 }
 
 impl<'a> Collector<'a> {
@@ -268,18 +279,19 @@ impl<'a> Collector<'a> {
             .collect();
         marks.push(max_age_yr * (1.0 - 1e-9));
         Self {
-            rows: Vec::new(),
+            history: History::default(),
             profiles: Vec::new(),
             progress,
             marks,
             checkpoint_path: None,
             checkpoint_error: None,
+            final_checkpoint: None,
         }
     }
 
     /// Writes every checkpoint the engine hands over to `path`.
-    fn with_checkpoints(mut self, path: PathBuf) -> Self {
-        self.checkpoint_path = Some(path);
+    fn with_checkpoints(mut self, path: Option<PathBuf>) -> Self {
+        self.checkpoint_path = path;
         self
     }
 }
@@ -289,7 +301,7 @@ impl Observer for Collector<'_> {
         if let Some(p) = self.progress {
             p(row);
         }
-        self.rows.push(row.clone());
+        self.history.push(row);
     }
     /// A profile at model 0 and at the first model at or past each mark (decades of age and
     /// the final age). Decided from the row alone (its age and the step that led to it): the
@@ -301,12 +313,54 @@ impl Observer for Collector<'_> {
     fn on_profile(&mut self, _row: &HistoryRow, profile: &Profile) {
         self.profiles.push(profile.clone());
     }
+    /// Every checkpoint is written to the checkpoint path (if any); the final one (complete,
+    /// with the stop reason) is also kept in memory for the track.
     fn on_checkpoint(&mut self, checkpoint: &kelvin_engine::Checkpoint) {
-        if let (Some(path), None) = (&self.checkpoint_path, &self.checkpoint_error) {
-            if let Err(e) = crate::io::write_atomic_bytes(path, &checkpoint.to_bytes()) {
+        let complete = checkpoint.stop().is_some();
+        let write = self.checkpoint_path.is_some() && self.checkpoint_error.is_none();
+        if !(complete || write) {
+            return;
+        }
+        let bytes = checkpoint.to_bytes();
+        if let (true, Some(path)) = (write, &self.checkpoint_path) {
+            if let Err(e) = crate::io::write_atomic_bytes(path, &bytes) {
                 self.checkpoint_error = Some(e);
             }
         }
+        if complete {
+            self.final_checkpoint = Some(bytes);
+        }
+    }
+}
+
+impl Collector<'_> {
+    /// The track of a finished run; a run without a step is [`RunError::NotEvolved`].
+    fn into_track(
+        self,
+        cfg: &Config,
+        tables: &SharedTables,
+        summary: RunSummary,
+    ) -> Result<Track, RunError> {
+        if let Some(e) = self.checkpoint_error {
+            return Err(e.into());
+        }
+        if summary.steps == 0 {
+            return Err(RunError::NotEvolved { stop: summary.stop });
+        }
+        let mut head = header(cfg, tables);
+        head.push(("stop_reason".into(), Cell::S(summary.stop.label().into())));
+        Ok(Track {
+            config: cfg.clone(),
+            provenance: Provenance {
+                header: head,
+                eos: tables.eos.id().into(),
+                opacity: tables.opacity.id().into(),
+            },
+            history: self.history,
+            profiles: self.profiles,
+            summary,
+            checkpoint: self.final_checkpoint,
+        })
     }
 }
 
@@ -377,6 +431,38 @@ pub fn evolve_in_memory(
     )?)
 }
 
+/// Runs the evolution of `setup` (built from `cfg`) with checkpoints every
+/// `run.checkpoint_every_steps` steps, written to `checkpoint_path` when given, and
+/// collects its [`Track`].
+fn run_collect(
+    cfg: &Config,
+    tables: &SharedTables,
+    setup: &crate::physics::RunSetup,
+    progress: Option<&dyn Fn(&HistoryRow)>,
+    checkpoint_path: Option<PathBuf>,
+) -> Result<Track, RunError> {
+    let mut col =
+        Collector::new(cfg.run.age_gyr * 1.0e9, progress).with_checkpoints(checkpoint_path);
+    let summary = kelvin_engine::evolve_with_checkpoints(
+        &setup.spec,
+        &setup.physics,
+        &setup.controls,
+        &mut col,
+        cfg.run.checkpoint_every_steps,
+    )?;
+    col.into_track(cfg, tables, summary)
+}
+
+/// [`crate::track::evolve_track`]: the run in memory, nothing written.
+pub(crate) fn evolve_collect(
+    cfg: &Config,
+    tables: &SharedTables,
+    progress: Option<&dyn Fn(&HistoryRow)>,
+) -> Result<Track, RunError> {
+    let setup = build_run(cfg, tables)?;
+    run_collect(cfg, tables, &setup, progress, None)
+}
+
 /// Runs one evolution and writes its run directory `cfg.run.out`.
 ///
 /// The configuration is validated, the physics assembled and the run directory checked and
@@ -389,37 +475,45 @@ pub fn evolve_to_dir(
     tables: &SharedTables,
     progress: Option<&dyn Fn(&HistoryRow)>,
 ) -> Result<RunOutput, RunError> {
+    evolve_and_write(cfg, tables, progress).map(|(_, out)| out)
+}
+
+/// [`evolve_to_dir`], returning the [`Track`] too: the [`crate::track::evolve_track`] run
+/// with its run directory as the sink. The staging directory holds the resolved
+/// configuration (`config.toml`) from the start and the last checkpoint during the run (so
+/// that `kelvin evolve --resume` can continue an interrupted run); the history, profiles
+/// and run.json are written from the track when it ends.
+pub fn evolve_and_write(
+    cfg: &Config,
+    tables: &SharedTables,
+    progress: Option<&dyn Fn(&HistoryRow)>,
+) -> Result<(Track, RunOutput), RunError> {
     let setup = build_run(cfg, tables)?;
     let staged = StagedRunDir::begin(&cfg.run.out, cfg.run.overwrite)?;
-    let config_text = toml::to_string(cfg).map_err(|e| OutputError::Io {
-        path: staged.path().join(STAGED_CONFIG_FILE),
-        source: std::io::Error::other(e.to_string()),
-    })?;
-    if let Err(e) = write_atomic(&staged.path().join(STAGED_CONFIG_FILE), &config_text) {
+    if let Err(e) = write_config(staged.path(), cfg) {
         staged.abandon();
         return Err(e.into());
     }
-    let mut col = Collector::new(cfg.run.age_gyr * 1.0e9, progress)
-        .with_checkpoints(staged.path().join(CHECKPOINT_FILE));
-    let result = kelvin_engine::evolve_with_checkpoints(
-        &setup.spec,
-        &setup.physics,
-        &setup.controls,
-        &mut col,
-        cfg.run.checkpoint_every_steps,
-    );
-    let summary = match result {
-        Ok(s) => s,
+    let ck = staged.path().join(CHECKPOINT_FILE);
+    let track = match run_collect(cfg, tables, &setup, progress, Some(ck)) {
+        Ok(t) => t,
         Err(e) => {
             staged.abandon();
-            return Err(e.into());
+            return Err(e);
         }
     };
-    if let Some(e) = col.checkpoint_error.take() {
-        staged.abandon();
-        return Err(e.into());
-    }
-    finish_run_dir(staged, cfg, tables, &col.rows, &col.profiles, &summary)
+    let out = finish_run_dir(staged, &track, cfg)?;
+    Ok((track, out))
+}
+
+/// Writes the resolved configuration `config.toml` into a (staging) run directory.
+pub(crate) fn write_config(dir: &Path, cfg: &Config) -> Result<(), OutputError> {
+    let path = dir.join(STAGED_CONFIG_FILE);
+    let text = toml::to_string(cfg).map_err(|e| OutputError::Io {
+        path: path.clone(),
+        source: std::io::Error::other(e.to_string()),
+    })?;
+    write_atomic(&path, &text)
 }
 
 /// Continues the interrupted run of `target` from its last checkpoint and writes its run
@@ -466,7 +560,7 @@ pub fn resume_to_dir(
     let checkpoint = kelvin_engine::Checkpoint::from_bytes(&bytes)?;
     let tables = SharedTables::load(&cfg)?;
     let setup = build_run(&cfg, &tables)?;
-    let mut col = Collector::new(cfg.run.age_gyr * 1.0e9, progress).with_checkpoints(ck_path);
+    let mut col = Collector::new(cfg.run.age_gyr * 1.0e9, progress).with_checkpoints(Some(ck_path));
     let summary = kelvin_engine::resume(
         &setup.spec,
         &setup.physics,
@@ -475,30 +569,25 @@ pub fn resume_to_dir(
         &mut col,
         cfg.run.checkpoint_every_steps,
     )?;
-    if let Some(e) = col.checkpoint_error.take() {
-        return Err(e.into());
-    }
-    let out = finish_run_dir(staged, &cfg, &tables, &col.rows, &col.profiles, &summary)?;
+    let track = match col.into_track(&cfg, &tables, summary) {
+        Ok(t) => t,
+        Err(e @ RunError::NotEvolved { .. }) => {
+            staged.abandon();
+            return Err(e);
+        }
+        Err(e) => return Err(e),
+    };
+    let out = finish_run_dir(staged, &track, &cfg)?;
     Ok((cfg, out))
 }
 
-/// Writes a finished run into its staging directory and moves it into place; a run without
-/// a step is abandoned.
+/// Writes a finished run's files into its staging directory and moves it into place.
 fn finish_run_dir(
     staged: StagedRunDir,
+    track: &Track,
     cfg: &Config,
-    tables: &SharedTables,
-    rows: &[HistoryRow],
-    profiles: &[Profile],
-    summary: &RunSummary,
 ) -> Result<RunOutput, RunError> {
-    if summary.steps == 0 {
-        staged.abandon();
-        return Err(RunError::NotEvolved {
-            stop: summary.stop.clone(),
-        });
-    }
-    match write_run_dir(staged.path(), cfg, tables, rows, profiles, summary) {
+    match write_run_files(staged.path(), track, cfg) {
         Ok(out) => {
             staged.commit()?;
             Ok(out)
@@ -510,27 +599,29 @@ fn finish_run_dir(
     }
 }
 
-fn write_run_dir(
+/// The run-directory sink of a [`Track`]: writes history.data, history.csv, the profiles,
+/// profiles.index and run.json (recording `cfg`) into `out`. `config.toml` and
+/// `checkpoint.bin` are the caller's (written while the run goes, or from the track by
+/// [`Track::write_dir`]).
+pub(crate) fn write_run_files(
     out: &Path,
+    track: &Track,
     cfg: &Config,
-    tables: &SharedTables,
-    rows: &[HistoryRow],
-    profiles: &[Profile],
-    summary: &RunSummary,
 ) -> Result<RunOutput, RunError> {
-    let mut head = header(cfg, tables);
-    head.push(("stop_reason".into(), Cell::S(summary.stop.label().into())));
+    let head = &track.provenance.header;
+    let summary = &track.summary;
+    let rows = track.history.len();
     let history = Table {
         header: head.clone(),
         columns: HISTORY_COLUMNS.iter().map(|s| s.to_string()).collect(),
-        rows: rows.iter().map(history_cells).collect(),
+        rows: (0..rows).map(|i| track.history.row_cells(i)).collect(),
     };
     let (mesa, mut non_finite) = history.to_mesa_string()?;
     write_atomic(&out.join("history.data"), &mesa)?;
     write_atomic(&out.join("history.csv"), &history.to_csv_string()?)?;
     let mut index = Vec::new();
-    for (i, p) in profiles.iter().enumerate() {
-        let t = profile_table(p, &head);
+    for (i, p) in track.profiles.iter().enumerate() {
+        let t = profile_table(p, head);
         let (text, nf) = t.to_mesa_string()?;
         non_finite += nf;
         write_atomic(&out.join(format!("profile{}.data", i + 1)), &text)?;
@@ -548,11 +639,11 @@ fn write_run_dir(
         "mass_lost_g": summary.mass_lost_g,
         "initial_entropy_kb": summary.initial_entropy_kb,
         "wall_time_s": summary.wall_time_s,
-        "history_rows": rows.len(),
-        "profiles": profiles.len(),
+        "history_rows": rows,
+        "profiles": track.profiles.len(),
         "non_finite_values_written_as_minus_1d99": non_finite,
-        "eos": tables.eos.id(),
-        "opacity": tables.opacity.id(),
+        "eos": track.provenance.eos,
+        "opacity": track.provenance.opacity,
         "table_checksums": crate::physics::table_checksums(),
         "final": summary.final_row,
     });
@@ -561,8 +652,8 @@ fn write_run_dir(
     write_atomic(&out.join("run.json"), &text)?;
     Ok(RunOutput {
         summary: summary.clone(),
-        history_rows: rows.len(),
-        profiles: profiles.len(),
+        history_rows: rows,
+        profiles: track.profiles.len(),
         non_finite_values: non_finite,
     })
 }

@@ -1,8 +1,8 @@
 """kelvin: planet envelope evolution (implicit Henyey code) from Python.
 
-The functions call the same library as the ``kelvin`` program: ``evolve`` writes the run
-directory ``kelvin evolve`` writes and reads it back, ``grid`` returns the table of
-``kelvin grid``. Keys are those of the TOML configuration (``kelvin.defaults()``), with units
+The functions call the same library as the ``kelvin`` program: ``evolve`` runs the track of
+``kelvin evolve`` and returns it in memory (its run directory is written only when asked:
+``out=`` or ``Track.write``), ``grid`` returns the table of ``kelvin grid``. Keys are those of the TOML configuration (``kelvin.defaults()``), with units
 in their names: ``mass_mearth`` [M_earth], ``f_env`` (M_env/M_p), ``a_au`` [AU] or
 ``flux_fearth`` [F_earth], ``core``, ``age_gyr`` [Gyr], ``mass_loss``, ``host_lsun`` [L_sun],
 ``host_msun`` [M_sun]; any other key as ``section.key`` or, when one section has it, by name.
@@ -13,11 +13,8 @@ from __future__ import annotations
 import io
 import json
 import os
-import shutil
-import tempfile
 import threading
 import warnings
-import weakref
 from pathlib import Path
 from typing import Any, Dict, List, Mapping, Optional, Tuple, Union
 
@@ -49,7 +46,14 @@ DEFAULT_COLUMNS = ("radius_rearth", "mass_mearth", "f_env", "t_eff_k")
 
 PathLike = Union[str, "os.PathLike[str]"]
 
-_SUMMARY_KEYS = ("steps", "retries", "newton_iterations", "wall_time_s", "mass_lost_g")
+_SUMMARY_KEYS = (
+    "steps",
+    "retries",
+    "newton_iterations",
+    "wall_time_s",
+    "mass_lost_g",
+    "initial_entropy_kb",
+)
 
 
 def _config_source(
@@ -107,32 +111,58 @@ def _read_profile(path: Path) -> pd.DataFrame:
     return _read_csv(path, sep=r"\s+", skiprows=5)
 
 
-class Track:
-    """One evolution: ``history`` (DataFrame with history.csv's columns), ``profiles``
-    (DataFrames, read on demand), ``stop_reason``, ``summary`` (steps, retries,
-    newton_iterations, wall_time_s, mass_lost_g), ``config`` (the resolved configuration as
-    a dict; ``config_toml`` as TOML text), ``header`` (history.csv's provenance lines: EOS,
-    opacity, composition, constants) and ``write(dir)``."""
+def _frame(columns: Any) -> pd.DataFrame:
+    """A DataFrame from (name, column) pairs: numpy arrays and lists of str."""
+    return pd.DataFrame({name: col for name, col in columns})
 
-    def __init__(self, run_dir: Path, config_toml: str, info: Mapping[str, Any], tmp: Optional[str] = None):
-        self._dir = Path(run_dir)
-        self._tmp = tmp
-        if tmp is not None:
-            self._cleanup = weakref.finalize(self, shutil.rmtree, tmp, True)
+
+class Track:
+    """One evolution: ``history`` (DataFrame with history.csv's columns, dtypes and
+    numbers), ``profiles`` (one DataFrame per profile, with profile<N>.data's columns),
+    ``stop_reason``, ``summary`` (steps, retries, newton_iterations, wall_time_s,
+    mass_lost_g, initial_entropy_kb), ``config`` (the resolved configuration as a dict;
+    ``config_toml`` as TOML text), ``header`` (history.csv's provenance lines: EOS,
+    opacity, composition, constants), ``run_dir`` (where it was written or read, or None)
+    and ``write(dir)``.
+
+    A track from ``evolve`` is held in memory (the history built from the run's columns,
+    not read from a file); one from ``read_run`` is read from its run directory."""
+
+    def __init__(
+        self,
+        run_dir: Optional[Path],
+        config_toml: str,
+        info: Mapping[str, Any],
+        data: Any = None,
+    ):
+        self._dir = None if run_dir is None else Path(run_dir)
+        self._data = data
         self.config_toml: str = config_toml
         self.config: Dict[str, Any] = json.loads(_kelvin.config_json(config_toml, "config"))
         self.stop_reason: str = str(info["stop_reason"])
         self.summary: Dict[str, Any] = {k: info[k] for k in _SUMMARY_KEYS if k in info}
-        self.history: pd.DataFrame = _read_history(self._dir / "history.csv")
-        self.header: Dict[str, str] = _read_header(self._dir / "history.csv")
+        if data is not None:
+            self.history: pd.DataFrame = _frame(data.history())
+            self.header: Dict[str, str] = dict(data.header())
+        else:
+            assert self._dir is not None
+            self.history = _read_history(self._dir / "history.csv")
+            self.header = _read_header(self._dir / "history.csv")
         self._profiles: Optional[List[Optional[pd.DataFrame]]] = None
 
     @property
     def run_dir(self) -> Optional[Path]:
-        """The run directory the track was read from (None for an unwritten track)."""
-        return None if self._tmp is not None else self._dir
+        """The run directory the track was written to (``evolve(out=...)``) or read from
+        (``read_run``); None for a track only in memory."""
+        return self._dir
+
+    def _profile_count(self) -> int:
+        if self._data is not None:
+            return int(self._data.profile_count())
+        return len(self._profile_files())
 
     def _profile_files(self) -> List[Path]:
+        assert self._dir is not None
         index = self._dir / "profiles.index"
         files = []
         for line in index.read_text().splitlines()[1:]:
@@ -141,24 +171,36 @@ class Track:
                 files.append(self._dir / f"profile{parts[2]}.data")
         return files
 
+    def _profile(self, i: int) -> pd.DataFrame:
+        if self._data is not None:
+            _model, _age, cols = self._data.profile(i)
+            return _frame(cols)
+        return _read_profile(self._profile_files()[i])
+
     @property
     def profiles(self) -> List[pd.DataFrame]:
         """The profiles (initial model, each decade of age, the final age): one DataFrame
-        per profile with the columns of profile<N>.data, read on first use."""
-        files = self._profile_files()
+        per profile with the columns of profile<N>.data, made on first use (from memory,
+        with non-finite numbers as NaN, or read from the run directory, where the MESA
+        format writes them as -1e99)."""
         if self._profiles is None:
-            self._profiles = [None] * len(files)
-        for i, f in enumerate(files):
+            self._profiles = [None] * self._profile_count()
+        for i in range(len(self._profiles)):
             if self._profiles[i] is None:
-                self._profiles[i] = _read_profile(f)
+                self._profiles[i] = self._profile(i)
         return [p for p in self._profiles if p is not None]
 
     def write(self, dir: PathLike, overwrite: bool = False) -> Path:
         """Writes the run directory ``kelvin evolve --out DIR`` writes (history.data,
         history.csv, profiles, profiles.index, run.json, config.toml, checkpoint.bin), whole
-        or not at all; a directory that holds a run is replaced only with ``overwrite``."""
+        or not at all; a directory that holds a run is replaced only with ``overwrite``.
+        config.toml and run.json record ``dir`` as ``run.out``."""
         dst = Path(os.fspath(dir))
-        _kelvin.copy_run(str(self._dir), str(dst), overwrite, self.config_toml)
+        if self._data is not None:
+            self._data.write(str(dst), overwrite)
+        else:
+            assert self._dir is not None
+            _kelvin.copy_run(str(self._dir), str(dst), overwrite, self.config_toml)
         return dst
 
     def __repr__(self) -> str:
@@ -179,7 +221,7 @@ def evolve(
     overwrite: bool = False,
     **keys: Any,
 ) -> Track:
-    """Evolves one planet and returns its ``Track``.
+    """Evolves one planet and returns its ``Track``, held in memory.
 
     ``config`` is a TOML file (as for ``kelvin evolve FILE``) or a dict (sections as dicts,
     or ``"section.key"``, or flag names); keyword arguments override it as the CLI's flags
@@ -189,8 +231,9 @@ def evolve(
     ``preset``, ``checkpoint_every``; any other key by name (``bond_albedo=0.3``) or as
     ``**{"atm.bond_albedo": 0.3}``.
 
-    With ``out``, the run directory is written there (as ``kelvin evolve --out``);
-    otherwise into a temporary directory removed with the track (``Track.write`` keeps it).
+    Nothing is written to disk unless ``out`` is given: then the run directory is written
+    there as ``kelvin evolve --out`` writes it (``run_dir`` is ``out``). ``Track.write``
+    writes it later from the track in memory.
 
     Raises ``ConfigError`` (a ValueError) for an invalid configuration, ``PhysicsError``
     for a run that cannot start (e.g. no bound initial model), ``RunDirError`` when ``out``
@@ -203,19 +246,9 @@ def evolve(
         if overwrite:
             overrides["overwrite"] = True
     resolved = _kelvin.resolve_config(path, table, overrides)
-    if out is not None:
-        run_dir = Path(os.fspath(out))
-        info = _kelvin.evolve_dir(resolved, str(run_dir), overwrite)
-        track = Track(run_dir, resolved, info)
-    else:
-        tmp = tempfile.mkdtemp(prefix="kelvin-")
-        try:
-            run_dir = Path(tmp) / "run"
-            info = _kelvin.evolve_dir(resolved, str(run_dir), False)
-            track = Track(run_dir, resolved, info, tmp=tmp)
-        except BaseException:
-            shutil.rmtree(tmp, ignore_errors=True)
-            raise
+    run_dir = None if out is None else Path(os.fspath(out))
+    data = _kelvin.evolve_track(resolved, None if run_dir is None else str(run_dir), overwrite)
+    track = Track(run_dir, resolved, data.summary(), data)
     if track.stop_reason == "numerical_failure":
         warnings.warn(
             "the run ended in a numerical failure (the track holds the history up to then); "
@@ -352,7 +385,7 @@ def _planet_records(planets: Any) -> List[Dict[str, Any]]:
 
 def population(
     planets: Any,
-    ages_gyr: Any = (1.0, 5.0),
+    ages_gyr: Any = None,
     columns: Any = DEFAULT_COLUMNS,
     jobs: Optional[int] = None,
     timing: bool = True,
@@ -364,12 +397,14 @@ def population(
     ``flux_fearth``, ``core``, ``section.key``, ...); ``config`` holds the keys every planet
     shares. Returns a table in ``kelvin grid``'s layout: run_id (the planet's position), one
     column per planet key (named ``section.key``), age_gyr, the ``columns`` sampled at
-    ``ages_gyr`` [Gyr], status, error, stop_reason, steps, wall_s; a planet that fails is a
-    row with its reason. Every planet is checked before the first runs; they run on
+    ``ages_gyr`` [Gyr] (default: once, at the end of each planet's run, its ``age_gyr``;
+    an age past a run's end is refused), status, error, stop_reason, steps, wall_s; a
+    planet that fails is a row with its reason. Every planet is checked before the first runs; they run on
     ``jobs`` threads (default: every core) with the GIL released; ``progress`` shows a bar
     as in ``grid`` (tqdm's when installed)."""
     base, records = _plain(config), _planet_records(planets)
-    ages, cols = [float(a) for a in ages_gyr], list(columns)
+    ages = None if ages_gyr is None else [float(a) for a in ages_gyr]
+    cols = list(columns)
     # every planet is checked before any runs (and before a bar appears)
     _kelvin.population_csv(base, records, ages, cols, 1, False, 0, True)
     csv = _with_progress(

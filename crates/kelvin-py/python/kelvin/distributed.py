@@ -21,7 +21,7 @@ __all__ = ["run_population"]
 def _run_chunk(
     base: Dict[str, Any],
     planets: List[Dict[str, Any]],
-    ages_gyr: List[float],
+    ages_gyr: Optional[List[float]],
     columns: List[str],
     timing: bool,
     offset: int,
@@ -32,7 +32,7 @@ def _run_chunk(
 def run_population(
     client: Any,
     planets: pd.DataFrame,
-    ages_gyr: Sequence[float] = (1.0, 5.0),
+    ages_gyr: Optional[Sequence[float]] = None,
     columns: Sequence[str] = DEFAULT_COLUMNS,
     tasks: Optional[int] = None,
     timing: bool = True,
@@ -40,13 +40,13 @@ def run_population(
 ) -> pd.DataFrame:
     """Evolves every planet (row) of ``planets`` on the workers of ``client`` (a
     ``dask.distributed.Client``) and returns ``kelvin.population(planets, ages_gyr,
-    columns, **config)``'s table: one row per planet and age (run_id = the planet's
+    columns, **config)``'s table (``ages_gyr`` by default the end of each run): one row per planet and age (run_id = the planet's
     position), failed planets as rows with their reason. ``tasks`` chunks (default: four per
     worker thread, at most one per planet); ``timing=False`` leaves ``wall_s`` empty.
     Every planet's configuration is checked here before anything is sent to the cluster."""
     base = _plain(config)
     records = _planet_records(planets)
-    ages = [float(a) for a in ages_gyr]
+    ages = None if ages_gyr is None else [float(a) for a in ages_gyr]
     cols = list(columns)
     # refuse bad input here: every planet is validated, none is run
     _kelvin.population_csv(base, records, ages, cols, 1, False, 0, True)
