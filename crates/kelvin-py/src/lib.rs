@@ -849,13 +849,10 @@ fn population_csv(
         merge_tables(&mut cfg, own);
         let ages = match &ages_gyr {
             Some(a) => a.clone(),
-            // the end of this planet's run: its configuration's run.age_gyr
-            None => vec![
-                Config::from_table(cfg.clone(), &format!("planet {id}"))
-                    .map_err(|e| ConfigError::new_err(e.to_string()))?
-                    .run
-                    .age_gyr,
-            ],
+            // the end of this planet's run: its configuration's run.age_gyr (an invalid
+            // configuration is reported by the grid's check below, with the planet's id)
+            None => vec![Config::from_table(cfg.clone(), &format!("planet {id}"))
+                .map_or(Config::default().run.age_gyr, |c| c.run.age_gyr)],
         };
         let mut doc = toml::Table::new();
         doc.insert("base".into(), toml::Value::Table(cfg));

@@ -27,7 +27,7 @@ class Track:
     stop_reason: str
     """max_age, envelope_stripped, envelope_unbound, numerical_failure, ..."""
     summary: Dict[str, Any]
-    """steps, retries, newton_iterations, wall_time_s [s], mass_lost_g [g]."""
+    """steps, retries, newton_iterations, wall_time_s [s], mass_lost_g [g], initial_entropy_kb [k_B/baryon]."""
     config: Dict[str, Any]
     """The resolved configuration, by section."""
     header: Dict[str, str]
@@ -103,7 +103,7 @@ DEFAULT_COLUMNS: Tuple[str, ...]
 
 def population(
     planets: Union[pd.DataFrame, List[Mapping[str, Any]]],
-    ages_gyr: Any = (1.0, 5.0),
+    ages_gyr: Any = None,
     columns: Any = DEFAULT_COLUMNS,
     jobs: Optional[int] = None,
     timing: bool = True,

@@ -5,7 +5,7 @@ import pandas as pd
 def run_population(
     client: Any,
     planets: pd.DataFrame,
-    ages_gyr: Sequence[float] = (1.0, 5.0),
+    ages_gyr: Optional[Sequence[float]] = None,
     columns: Sequence[str] = ...,
     tasks: Optional[int] = None,
     timing: bool = True,
