@@ -275,8 +275,11 @@ pub fn evolve_track(
 pub struct Brackets<R> {
     ages_yr: Vec<f64>,
     prev: Option<(f64, R)>,
-    found: Vec<Option<((f64, R), (f64, R))>>,
+    found: Vec<Option<Bracket<R>>>,
 }
+
+/// Two consecutive rows with their ages [yr].
+type Bracket<R> = ((f64, R), (f64, R));
 
 impl<R: Clone> Brackets<R> {
     /// Brackets for the given ages [yr].
