@@ -1578,8 +1578,30 @@ fn finish(m: &Sp, particles_per_gram: f64, ln_p: f64, ln_t: f64, frac_table: f64
     }
 }
 
+/// What makes a mixed state non-physical (the first failed check of [`validate`]).
+#[derive(Debug, thiserror::Error)]
+pub(crate) enum Unphysical {
+    /// A value or partial derivative is NaN or infinite.
+    #[error("a non-finite value")]
+    NonFinite,
+    /// Not c_p > c_v > 0.
+    #[error("c_p = {cp:e}, c_v = {cv:e}")]
+    HeatCapacities {
+        /// c_p [erg g⁻¹ K⁻¹].
+        cp: f64,
+        /// c_v [erg g⁻¹ K⁻¹].
+        cv: f64,
+    },
+    /// Not 0 < ∇_ad < 1.
+    #[error("grad_ad = {0}")]
+    GradAd(f64),
+    /// Not χ_ρ > 0.
+    #[error("chi_rho = {0}")]
+    ChiRho(f64),
+}
+
 /// Finite values; c_p > c_v > 0; 0 < ∇_ad < 1; χ_ρ > 0.
-pub(crate) fn validate(s: &EosState) -> Result<(), String> {
+pub(crate) fn validate(s: &EosState) -> Result<(), Unphysical> {
     let all = [
         s.ln_rho.val,
         s.ln_rho.d_ln_p,
@@ -1601,16 +1623,16 @@ pub(crate) fn validate(s: &EosState) -> Result<(), String> {
         s.mu,
     ];
     if all.iter().any(|v| !v.is_finite()) {
-        return Err("a non-finite value".into());
+        return Err(Unphysical::NonFinite);
     }
     if !(s.cp > s.cv && s.cv > 0.0) {
-        return Err(format!("c_p = {:e}, c_v = {:e}", s.cp, s.cv));
+        return Err(Unphysical::HeatCapacities { cp: s.cp, cv: s.cv });
     }
     if !(s.grad_ad.val > 0.0 && s.grad_ad.val < 1.0) {
-        return Err(format!("grad_ad = {}", s.grad_ad.val));
+        return Err(Unphysical::GradAd(s.grad_ad.val));
     }
     if s.chi_rho <= 0.0 {
-        return Err(format!("chi_rho = {}", s.chi_rho));
+        return Err(Unphysical::ChiRho(s.chi_rho));
     }
     Ok(())
 }
