@@ -67,10 +67,26 @@ pub(super) struct Evolution<'r> {
 /// entropies s⁰ on the new zones.
 type Accepted = (Model, System, f64, f64, Vec<f64>);
 
+/// Why the attempts at one step gave up; its `Display` is the `reason` of
+/// [`StopReason::NumericalFailure`].
+#[derive(Debug, thiserror::Error)]
+enum StepFailure {
+    /// The change stayed too large after the step's (or the run's) budget of redos.
+    #[error("redo budget exhausted (change ratio {ratio:.3})")]
+    RedoBudget {
+        /// The change ratio of the last attempt.
+        ratio: f64,
+    },
+    /// The last attempt failed (after the retry budget or at the smallest Δt), with the
+    /// attempt's message.
+    #[error("{0}")]
+    Attempt(String),
+}
+
 /// The attempts at one step: the accepted one (or why the last failed) and their cost.
 struct Tried {
     /// The accepted attempt, or the last failure.
-    outcome: Result<Accepted, String>,
+    outcome: Result<Accepted, StepFailure>,
     /// The mass-loss rate of the last attempt.
     rate: EscapeRate,
     /// Newton iterations of all attempts.
@@ -257,7 +273,7 @@ impl<'r> Evolution<'r> {
                         if retries_here > c.max_retries_per_step
                             || st.total_retries > c.max_retries_total
                         {
-                            break Err(format!("redo budget exhausted (change ratio {ratio:.3})"));
+                            break Err(StepFailure::RedoBudget { ratio });
                         }
                         self.spare_sys = Some(trial_sys);
                         continue;
@@ -285,7 +301,7 @@ impl<'r> Evolution<'r> {
                         || st.total_retries > c.max_retries_total
                         || st.dt < DT_MIN_AGE_FRACTION * st.model.age_s
                     {
-                        break Err(msg);
+                        break Err(StepFailure::Attempt(msg));
                     }
                     st.dt *= c.dt_retry_factor;
                 }
@@ -409,7 +425,7 @@ impl<'r> Evolution<'r> {
         &mut self,
         rate: &StepRate,
         domain_failure: Option<String>,
-        reason: String,
+        reason: StepFailure,
     ) -> StopReason {
         let c = self.run.controls;
         let st = &mut self.state;
@@ -446,7 +462,7 @@ impl<'r> Evolution<'r> {
         StopReason::NumericalFailure {
             age_yr: model.age_s / YEAR_S,
             dt_yr: st.dt / YEAR_S,
-            reason,
+            reason: reason.to_string(),
         }
     }
 }
