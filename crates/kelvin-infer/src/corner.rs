@@ -45,16 +45,15 @@ fn pct(v: &[f64], p: f64) -> f64 {
     s[((s.len() - 1) as f64 * p) as usize]
 }
 
+/// Draws the corner plot on `root`; the error is the backend's (its text becomes the
+/// [`InferError::Plot`] detail).
 fn draw<DB: DrawingBackend>(
     root: &DrawingArea<DB, Shift>,
     axes: &[CornerAxis],
     title: &str,
-) -> Result<(), String> {
-    let e = |x: DrawingAreaErrorKind<DB::ErrorType>| x.to_string();
-    root.fill(&WHITE).map_err(e)?;
-    let root = root
-        .titled(title, (FAMILY, 18))
-        .map_err(|x| x.to_string())?;
+) -> Result<(), DrawingAreaErrorKind<DB::ErrorType>> {
+    root.fill(&WHITE)?;
+    let root = root.titled(title, (FAMILY, 18))?;
     let n = axes.len();
     let ranges: Vec<(f64, f64)> = axes
         .iter()
@@ -91,43 +90,35 @@ fn draw<DB: DrawingBackend>(
                 }
             }
             let hmax = h.iter().copied().fold(1.0, f64::max);
-            let mut c = b
-                .build_cartesian_2d(xlo..xhi, 0.0..hmax * 1.1)
-                .map_err(|x| x.to_string())?;
+            let mut c = b.build_cartesian_2d(xlo..xhi, 0.0..hmax * 1.1)?;
             c.configure_mesh()
                 .disable_mesh()
                 .x_desc(xlab)
                 .y_labels(0)
                 .x_labels(4)
                 .label_style((FAMILY, 11))
-                .draw()
-                .map_err(|x| x.to_string())?;
+                .draw()?;
             let w = (xhi - xlo) / BINS as f64;
             c.draw_series(h.iter().enumerate().map(|(k, &v)| {
                 let x0 = xlo + k as f64 * w;
                 Rectangle::new([(x0, 0.0), (x0 + w, v)], RGBColor(70, 110, 170).filled())
-            }))
-            .map_err(|x| x.to_string())?;
+            }))?;
             for p in [0.158_655, 0.5, 0.841_345] {
                 let q = pct(xs, p);
                 c.draw_series(std::iter::once(PathElement::new(
                     vec![(q, 0.0), (q, hmax * 1.1)],
                     BLACK.stroke_width(if p == 0.5 { 2 } else { 1 }),
-                )))
-                .map_err(|x| x.to_string())?;
+                )))?;
             }
             if let Some(m) = axes[col].marker {
                 c.draw_series(std::iter::once(PathElement::new(
                     vec![(m, 0.0), (m, hmax * 1.1)],
                     RED.stroke_width(2),
-                )))
-                .map_err(|x| x.to_string())?;
+                )))?;
             }
         } else {
             let (ylo, yhi) = ranges[row];
-            let mut c = b
-                .build_cartesian_2d(xlo..xhi, ylo..yhi)
-                .map_err(|x| x.to_string())?;
+            let mut c = b.build_cartesian_2d(xlo..xhi, ylo..yhi)?;
             c.configure_mesh()
                 .disable_mesh()
                 .x_desc(xlab)
@@ -135,8 +126,7 @@ fn draw<DB: DrawingBackend>(
                 .x_labels(if row == n - 1 { 4 } else { 0 })
                 .y_labels(if col == 0 { 4 } else { 0 })
                 .label_style((FAMILY, 11))
-                .draw()
-                .map_err(|x| x.to_string())?;
+                .draw()?;
             let mut h = vec![0.0f64; BINS * BINS];
             for (&x, &y) in axes[col].values.iter().zip(&axes[row].values) {
                 let i = ((x - xlo) / (xhi - xlo) * BINS as f64).floor();
@@ -157,11 +147,9 @@ fn draw<DB: DrawingBackend>(
                         let (x0, y0) = (xlo + i as f64 * wx, ylo + j as f64 * wy);
                         Rectangle::new([(x0, y0), (x0 + wx, y0 + wy)], RGBColor(g, g, g).filled())
                     }),
-            )
-            .map_err(|x| x.to_string())?;
+            )?;
             if let (Some(mx), Some(my)) = (axes[col].marker, axes[row].marker) {
-                c.draw_series(std::iter::once(Circle::new((mx, my), 4, RED.filled())))
-                    .map_err(|x| x.to_string())?;
+                c.draw_series(std::iter::once(Circle::new((mx, my), 4, RED.filled())))?;
             }
         }
     }
@@ -192,14 +180,14 @@ pub fn write_corner(stem: &Path, axes: &[CornerAxis], title: &str) -> Result<(),
     let mut svg = String::new();
     {
         let root = SVGBackend::with_string(&mut svg, size).into_drawing_area();
-        draw(&root, axes, title).map_err(|d| fail(&svg_path, d))?;
+        draw(&root, axes, title).map_err(|d| fail(&svg_path, d.to_string()))?;
         root.present().map_err(|d| fail(&svg_path, d.to_string()))?;
     }
     kelvin::io::write_atomic(&svg_path, &svg)?;
     let mut rgb = vec![255u8; size.0 as usize * size.1 as usize * 3];
     {
         let root = BitMapBackend::with_buffer(&mut rgb, size).into_drawing_area();
-        draw(&root, axes, title).map_err(|d| fail(&png_path, d))?;
+        draw(&root, axes, title).map_err(|d| fail(&png_path, d.to_string()))?;
         root.present().map_err(|d| fail(&png_path, d.to_string()))?;
     }
     let mut bytes = Vec::new();
