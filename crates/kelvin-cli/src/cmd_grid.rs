@@ -193,7 +193,7 @@ pub fn run(a: &GridArgs) -> Result<(), Box<dyn std::error::Error>> {
         ..RunOptions::default()
     };
     let shard = opts.shard;
-    let table = run_grid(&spec, &opts, &|p| run_point(p, &tables))?;
+    let table = run_grid(&spec, &opts, &|p| Ok(run_point(p, &tables)?))?;
     out.finish(&table)?;
     write_manifest(&a.out, Some(spec.n_runs()), shard)?;
     let by_run = table.by_run();

@@ -2,7 +2,7 @@
 #![allow(clippy::unwrap_used, clippy::expect_used, missing_docs)]
 
 use criterion::{criterion_group, criterion_main, Criterion};
-use kelvin_grid::{run_grid, GridSpec, GridTable, RunOptions, RunPoint, RunResult};
+use kelvin_grid::{run_grid, BoxError, GridSpec, GridTable, RunOptions, RunPoint, RunResult};
 use std::hint::black_box;
 
 /// 40 x 25 = 1000 runs, 3 ages, 2 columns.
@@ -18,7 +18,7 @@ ages_gyr = [0.1, 1.0, 10.0]
 columns = ["radius_rearth", "mass_mearth"]
 "#;
 
-fn trivial(p: &RunPoint) -> Result<RunResult, String> {
+fn trivial(p: &RunPoint) -> Result<RunResult, BoxError> {
     let m = p.config["planet"]["mass_mearth"].as_float().unwrap_or(1.0);
     Ok(RunResult {
         samples: p

@@ -1,6 +1,11 @@
-//! The crate's error type.
+//! The crate's error types.
 
 use std::path::PathBuf;
+
+/// The error a caller's runner or validator returns: any error type of the caller's, boxed.
+/// The grid keeps only its message (its `Display`): a failed run's `error` cell, the
+/// `reason` of [`GridError::InvalidKey`] and [`GridError::InvalidConfig`].
+pub type BoxError = Box<dyn std::error::Error + Send + Sync + 'static>;
 
 /// Everything that can go wrong while reading a grid file, running a grid, or reading and
 /// writing grid tables.
@@ -109,7 +114,7 @@ pub enum GridError {
         origin: String,
         /// The dotted key.
         key: String,
-        /// The validator's message.
+        /// The validator's message (its error's `Display`).
         reason: String,
     },
     /// The config validator supplied by the caller rejected a run's merged config.
@@ -121,7 +126,7 @@ pub enum GridError {
         run_id: u64,
         /// The run's axis values, `key=value, …`.
         point: String,
-        /// The validator's message.
+        /// The validator's message (its error's `Display`).
         reason: String,
     },
     /// A malformed `[sample]` table.

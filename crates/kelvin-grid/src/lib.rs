@@ -89,7 +89,7 @@ mod run;
 mod spec;
 mod table;
 
-pub use error::GridError;
+pub use error::{BoxError, GridError};
 pub use output::{write_atomic, GridOutput};
 pub use parquet_io::FORMAT_KEY;
 pub use run::{parse_shard, run_grid, RunOptions, RunResult, Runner};

@@ -1,6 +1,6 @@
 //! Running a grid in parallel.
 
-use crate::error::GridError;
+use crate::error::{BoxError, GridError};
 use crate::output::Journal;
 use crate::spec::{GridSpec, RunPoint};
 use crate::table::{GridRow, GridTable, RunStatus};
@@ -104,9 +104,46 @@ fn check_shard(k: u64, n: u64) -> Result<(), GridError> {
     Ok(())
 }
 
-/// The runner's signature: one run from its [`RunPoint`]; `Err(message)` records a failed
-/// run. It is called from several threads at once.
-pub type Runner<'a> = dyn Fn(&RunPoint) -> Result<RunResult, String> + Sync + 'a;
+/// The runner's signature: one run from its [`RunPoint`]; `Err(error)` records a failed
+/// run, with the error's message (its `Display`) in the `error` column. It is called from
+/// several threads at once.
+pub type Runner<'a> = dyn Fn(&RunPoint) -> Result<RunResult, BoxError> + Sync + 'a;
+
+/// Why a run is recorded as failed; its `Display` is the text of the rows' `error` column.
+#[derive(Debug, thiserror::Error)]
+enum RunFailure {
+    /// The runner returned an error.
+    #[error("{0}")]
+    Runner(BoxError),
+    /// The runner panicked (with this payload, if it was text).
+    #[error("runner panicked: {0}")]
+    Panicked(String),
+    /// A sample at an age that was not requested.
+    #[error(
+        "runner contract: returned a sample at age {age:?} Gyr, not one of sample.ages_gyr \
+         {requested:?}"
+    )]
+    UnrequestedAge {
+        /// The age returned.
+        age: f64,
+        /// The ages requested.
+        requested: Vec<f64>,
+    },
+    /// The same age returned twice.
+    #[error("runner contract: returned age {age:?} Gyr twice")]
+    DuplicateAge {
+        /// The age.
+        age: f64,
+    },
+    /// A requested column missing at a returned age.
+    #[error("runner contract: no value for column `{column}` at age {age:?} Gyr")]
+    MissingColumn {
+        /// The column.
+        column: String,
+        /// The age.
+        age: f64,
+    },
+}
 
 /// Runs the grid (or one shard of it) in parallel and returns its table.
 ///
@@ -260,14 +297,14 @@ fn execute(spec: &GridSpec, id: u64, runner: &Runner<'_>, record_wall_time: bool
     let outcome = catch_unwind(AssertUnwindSafe(|| runner(&point)));
     let measured = t0.elapsed().as_secs_f64();
     let outcome = match outcome {
-        Ok(r) => r,
+        Ok(r) => r.map_err(RunFailure::Runner),
         Err(payload) => {
             let msg = payload
                 .downcast_ref::<&str>()
                 .map(|s| s.to_string())
                 .or_else(|| payload.downcast_ref::<String>().cloned())
                 .unwrap_or_else(|| "non-string panic payload".into());
-            Err(format!("runner panicked: {msg}"))
+            Err(RunFailure::Panicked(msg))
         }
     };
     let outcome = outcome.and_then(|r| check_result(&point, r));
@@ -293,21 +330,24 @@ fn execute(spec: &GridSpec, id: u64, runner: &Runner<'_>, record_wall_time: bool
                 })
                 .collect()
         }
-        Err(msg) => point
-            .ages_gyr
-            .iter()
-            .map(|&age| GridRow {
-                run_id: id,
-                axis_values: values.clone(),
-                age_gyr: age,
-                samples: vec![None; n_cols],
-                status: RunStatus::Failed,
-                error: msg.clone(),
-                stop_reason: String::new(),
-                steps: None,
-                wall_s: record_wall_time.then_some(measured),
-            })
-            .collect(),
+        Err(failure) => {
+            let msg = failure.to_string();
+            point
+                .ages_gyr
+                .iter()
+                .map(|&age| GridRow {
+                    run_id: id,
+                    axis_values: values.clone(),
+                    age_gyr: age,
+                    samples: vec![None; n_cols],
+                    status: RunStatus::Failed,
+                    error: msg.clone(),
+                    stop_reason: String::new(),
+                    steps: None,
+                    wall_s: record_wall_time.then_some(measured),
+                })
+                .collect()
+        }
     }
 }
 
@@ -315,7 +355,7 @@ type SampleTable = Vec<Option<Vec<Option<f64>>>>;
 
 /// Maps the runner's samples onto the requested (age, column) layout, enforcing the
 /// [`RunResult`] contract.
-fn check_result(point: &RunPoint, r: RunResult) -> Result<(RunResult, SampleTable), String> {
+fn check_result(point: &RunPoint, r: RunResult) -> Result<(RunResult, SampleTable), RunFailure> {
     let mut table: SampleTable = vec![None; point.ages_gyr.len()];
     for (age, vals) in &r.samples {
         let Some(i) = point
@@ -323,16 +363,16 @@ fn check_result(point: &RunPoint, r: RunResult) -> Result<(RunResult, SampleTabl
             .iter()
             .position(|a| a.to_bits() == age.to_bits())
         else {
-            return Err(format!(
-                "runner contract: returned a sample at age {age:?} Gyr, not one of sample.ages_gyr {:?}",
-                point.ages_gyr
-            ));
+            return Err(RunFailure::UnrequestedAge {
+                age: *age,
+                requested: point.ages_gyr.clone(),
+            });
         };
         let Some(slot) = table.get_mut(i) else {
             continue;
         };
         if slot.is_some() {
-            return Err(format!("runner contract: returned age {age:?} Gyr twice"));
+            return Err(RunFailure::DuplicateAge { age: *age });
         }
         let mut row = Vec::with_capacity(point.columns.len());
         for c in &point.columns {
@@ -340,9 +380,10 @@ fn check_result(point: &RunPoint, r: RunResult) -> Result<(RunResult, SampleTabl
             match v {
                 Some(x) => row.push(Some(x)),
                 None => {
-                    return Err(format!(
-                        "runner contract: no value for column `{c}` at age {age:?} Gyr"
-                    ))
+                    return Err(RunFailure::MissingColumn {
+                        column: c.clone(),
+                        age: *age,
+                    })
                 }
             }
         }

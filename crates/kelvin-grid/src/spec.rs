@@ -1,6 +1,6 @@
 //! The grid file: parsing, validation, expansion into runs.
 
-use crate::error::GridError;
+use crate::error::{BoxError, GridError};
 use std::fmt;
 use std::path::{Path, PathBuf};
 
@@ -351,16 +351,17 @@ impl GridSpec {
     }
 
     /// Checks every axis key with a caller-supplied validator (e.g. against the run-config
-    /// structs), so that a typo fails before any run. The first rejection is returned.
+    /// structs), so that a typo fails before any run. The first rejection is returned, as
+    /// [`GridError::InvalidKey`] with the validator's error message.
     pub fn validate_keys(
         &self,
-        validator: &dyn Fn(&str) -> Result<(), String>,
+        validator: &dyn Fn(&str) -> Result<(), BoxError>,
     ) -> Result<(), GridError> {
         for a in &self.axes {
-            validator(&a.key).map_err(|reason| GridError::InvalidKey {
+            validator(&a.key).map_err(|e| GridError::InvalidKey {
                 origin: self.origin.clone(),
                 key: a.key.clone(),
-                reason,
+                reason: e.to_string(),
             })?;
         }
         Ok(())
@@ -368,18 +369,19 @@ impl GridSpec {
 
     /// Checks the merged config of every run with a caller-supplied validator (e.g. full
     /// deserialisation into the run-config structs), so that a wrong value type fails before
-    /// any run. Cost: one config build per run. The first rejection is returned.
+    /// any run. Cost: one config build per run. The first rejection is returned, as
+    /// [`GridError::InvalidConfig`] with the validator's error message.
     pub fn validate_configs(
         &self,
-        validator: &dyn Fn(&RunPoint) -> Result<(), String>,
+        validator: &dyn Fn(&RunPoint) -> Result<(), BoxError>,
     ) -> Result<(), GridError> {
         for id in 0..self.n_runs {
             if let Some(p) = self.run(id) {
-                validator(&p).map_err(|reason| GridError::InvalidConfig {
+                validator(&p).map_err(|e| GridError::InvalidConfig {
                     origin: self.origin.clone(),
                     run_id: id,
                     point: p.describe(),
-                    reason,
+                    reason: e.to_string(),
                 })?;
             }
         }

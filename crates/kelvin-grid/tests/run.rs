@@ -2,7 +2,7 @@
 #![allow(clippy::unwrap_used, clippy::expect_used, clippy::panic)]
 
 use kelvin_grid::{
-    merge, parse_shard, run_grid, AxisValue, GridError, GridOutput, GridSpec, GridTable,
+    merge, parse_shard, run_grid, AxisValue, BoxError, GridError, GridOutput, GridSpec, GridTable,
     RunOptions, RunPoint, RunResult, RunStatus,
 };
 use std::sync::atomic::{AtomicUsize, Ordering};
@@ -35,7 +35,7 @@ fn f_env(p: &RunPoint) -> f64 {
 
 /// A closed-form stand-in for an evolution: radius = m^0.25 (1 + 10 f) (1 + 1/age).
 /// Fails for (m = 2, f = 1e-2); stops before 10 Gyr for m = 4, f = 1e-3.
-fn fake(p: &RunPoint) -> Result<RunResult, String> {
+fn fake(p: &RunPoint) -> Result<RunResult, BoxError> {
     let (m, f) = (mass(p), f_env(p));
     if m == 2.0 && (f / 1e-2 - 1.0).abs() < 1e-12 {
         return Err("Newton iteration did not converge at t = 0.3 Gyr, zone 17".into());
@@ -205,7 +205,7 @@ fn bad_options_are_errors() {
 
 fn counting<'a>(
     calls: &'a AtomicUsize,
-) -> impl Fn(&RunPoint) -> Result<RunResult, String> + Sync + 'a {
+) -> impl Fn(&RunPoint) -> Result<RunResult, BoxError> + Sync + 'a {
     move |p| {
         calls.fetch_add(1, Ordering::SeqCst);
         fake(p)

@@ -1,7 +1,7 @@
 //! Grid-file parsing, expansion and validation.
 #![allow(clippy::unwrap_used, clippy::expect_used, clippy::panic)]
 
-use kelvin_grid::{AxisValue, GridError, GridSpec};
+use kelvin_grid::{AxisValue, BoxError, GridError, GridSpec};
 
 const EXAMPLE: &str = r#"
 [base]
@@ -307,11 +307,11 @@ fn invalid_toml_names_the_file() {
 fn key_validator_rejects_before_any_run() {
     let spec = GridSpec::from_toml_str(EXAMPLE, "bad_grid.toml").unwrap();
     let known = ["planet.mass_mearth"];
-    let v = |k: &str| {
+    let v = |k: &str| -> Result<(), BoxError> {
         if known.contains(&k) {
             Ok(())
         } else {
-            Err(format!("no such config key (known: {})", known.join(", ")))
+            Err(format!("no such config key (known: {})", known.join(", ")).into())
         }
     };
     let e = spec.validate_keys(&v).unwrap_err();

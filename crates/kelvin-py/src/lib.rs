@@ -8,7 +8,7 @@
 
 use kelvin::config::{sections, Config};
 use kelvin::grid::{merge, run_grid, GridSpec, GridTable, RunOptions, RunPoint, RunResult};
-use kelvin::gridrun::{point_config, run_point, validate_spec};
+use kelvin::gridrun::{point_config, run_point, validate_spec, GridRunError};
 use kelvin::physics::{BuildError, SharedTables};
 use kelvin::run::{evolve_to_dir, RunError};
 use kelvin::rundir::StagedRunDir;
@@ -100,9 +100,34 @@ const FLAG_KEYS: &[(&str, &str)] = &[
     ("host_msun", "host.mass_msun"),
 ];
 
+/// A keyword that names no config key, or a key of several sections ([`dotted`]).
+#[derive(Debug, thiserror::Error)]
+enum KeywordError {
+    /// No flag, section key or `preset` has this name.
+    #[error("unknown key `{name}` {}", match .nearest {
+        Some(n) => format!("(did you mean `{n}`?)"),
+        None => "(see kelvin.defaults(); a key of a section can also be written section.key)"
+            .to_string(),
+    })]
+    Unknown {
+        /// The keyword.
+        name: String,
+        /// The nearest valid keyword, if one is close.
+        nearest: Option<String>,
+    },
+    /// A key that more than one section has.
+    #[error("key `{name}` is in several sections ({}): write it as section.{name}", .sections.join(", "))]
+    Ambiguous {
+        /// The keyword.
+        name: String,
+        /// The sections that have it.
+        sections: Vec<String>,
+    },
+}
+
 /// The dotted config key (`planet.mass_mearth`) of a keyword: a flag name, `section.key`,
 /// `preset`, or a key that exactly one section has.
-fn dotted(name: &str) -> Result<String, String> {
+fn dotted(name: &str) -> Result<String, KeywordError> {
     if name == "preset" || name.contains('.') {
         return Ok(name.to_string());
     }
@@ -123,18 +148,15 @@ fn dotted(name: &str) -> Result<String, String> {
             for (_, fields) in &secs {
                 all.extend(fields.iter().map(|f| f.key));
             }
-            Err(match kelvin::suggest::nearest(name, all) {
-                Some(n) => format!("unknown key `{name}` (did you mean `{n}`?)"),
-                None => format!(
-                    "unknown key `{name}` (see kelvin.defaults(); a key of a section can \
-                     also be written section.key)"
-                ),
+            Err(KeywordError::Unknown {
+                name: name.to_string(),
+                nearest: kelvin::suggest::nearest(name, all).map(str::to_string),
             })
         }
-        many => Err(format!(
-            "key `{name}` is in several sections ({}): write it as section.{name}",
-            many.join(", ")
-        )),
+        many => Err(KeywordError::Ambiguous {
+            name: name.to_string(),
+            sections: many.iter().map(|s| s.to_string()).collect(),
+        }),
     }
 }
 
@@ -512,15 +534,26 @@ impl Progress {
     }
 }
 
+/// Why a grid point of [`Progress::run`] failed (the `error` column of its rows).
+#[derive(Debug, thiserror::Error)]
+enum PointError {
+    /// Not started: the grid was cancelled.
+    #[error("cancelled")]
+    Cancelled,
+    /// The point's run failed.
+    #[error(transparent)]
+    Run(#[from] GridRunError),
+}
+
 impl Progress {
     /// `run_point` counted, or refused once cancelled.
-    fn run(&self, p: &RunPoint, tables: &SharedTables) -> Result<RunResult, String> {
+    fn run(&self, p: &RunPoint, tables: &SharedTables) -> Result<RunResult, PointError> {
         if self.0.cancelled.load(Ordering::Relaxed) {
-            return Err("cancelled".into());
+            return Err(PointError::Cancelled);
         }
         let r = run_point(p, tables);
         self.0.done.fetch_add(1, Ordering::Relaxed);
-        r
+        Ok(r?)
     }
 }
 
@@ -609,22 +642,23 @@ fn run_spec(
         record_wall_time: timing,
         ..RunOptions::default()
     };
-    run_grid(spec, &opts, &|p| counter.run(p, &tables)).map_err(grid_failure)
+    run_grid(spec, &opts, &|p| Ok(counter.run(p, &tables)?)).map_err(grid_failure)
 }
 
+/// A planet value that is not a number, bool or string ([`axis_value`]).
+#[derive(Debug, thiserror::Error)]
+#[error("a planet value must be a number, bool or string, not {0}")]
+struct NotAScalar(toml::Value);
+
 /// A TOML scalar as a grid axis value.
-fn axis_value(v: &toml::Value) -> Result<kelvin::grid::AxisValue, String> {
+fn axis_value(v: &toml::Value) -> Result<kelvin::grid::AxisValue, NotAScalar> {
     use kelvin::grid::AxisValue as A;
     Ok(match v {
         toml::Value::Float(x) => A::Float(*x),
         toml::Value::Integer(i) => A::Int(*i),
         toml::Value::Boolean(b) => A::Bool(*b),
         toml::Value::String(s) => A::Str(s.clone()),
-        other => {
-            return Err(format!(
-                "a planet value must be a number, bool or string, not {other}"
-            ))
-        }
+        other => return Err(NotAScalar(other.clone())),
     })
 }
 
@@ -760,7 +794,7 @@ fn population_csv(
                     .par_iter()
                     .with_max_len(1)
                     .map(|s| {
-                        run_grid(s, &opts, &|p| counter.run(p, &tables))
+                        run_grid(s, &opts, &|p| Ok(counter.run(p, &tables)?))
                             .map(|t| t.rows)
                             .map_err(grid_failure)
                     })
@@ -812,7 +846,7 @@ fn merge_csv(texts: Vec<String>) -> PyResult<String> {
 /// The dotted config key of a keyword (`mass_mearth` → `planet.mass_mearth`), checked.
 #[pyfunction]
 fn dotted_key(name: &str) -> PyResult<String> {
-    let key = dotted(name).map_err(ConfigError::new_err)?;
+    let key = dotted(name).map_err(|e| ConfigError::new_err(e.to_string()))?;
     if key != "preset" {
         kelvin::gridrun::validate_key(&key).map_err(|e| ConfigError::new_err(e.to_string()))?;
     }

@@ -3,9 +3,36 @@
 
 use crate::config::{Config, ConfigError};
 use crate::physics::SharedTables;
-use crate::run::{evolve_in_memory, history_values};
+use crate::run::{evolve_in_memory, history_values, RunError};
 use kelvin_engine::{HistoryRow, Observer};
 use kelvin_grid::{GridSpec, RunPoint, RunResult};
+
+/// Why a grid point failed ([`run_point`]); its message is the `error` column of the point's
+/// rows.
+#[derive(Debug, thiserror::Error)]
+#[non_exhaustive]
+pub enum GridRunError {
+    /// The point's configuration is not valid.
+    #[error(transparent)]
+    Config(#[from] ConfigError),
+    /// The run could not be set up or evolved, or it stopped before its first step
+    /// ([`RunError::NotEvolved`]: no result).
+    #[error(transparent)]
+    Run(#[from] RunError),
+}
+
+/// A grid point that samples an age after the end of its run (found by [`validate_spec`]).
+#[derive(Debug, thiserror::Error)]
+#[error(
+    "sample age {age_gyr} Gyr is past the run's end, run.age_gyr = {end_gyr} Gyr (raise \
+     run.age_gyr or drop the age)"
+)]
+struct AgePastEnd {
+    /// The sample age [Gyr].
+    age_gyr: f64,
+    /// The run's `run.age_gyr` [Gyr].
+    end_gyr: f64,
+}
 
 /// Checks that a dotted grid key (`planet.mass_mearth`) names a documented config key.
 pub fn validate_key(key: &str) -> Result<(), ConfigError> {
@@ -25,19 +52,19 @@ pub fn point_config(point: &RunPoint) -> Result<Config, ConfigError> {
 
 /// Checks every point's configuration before anything runs.
 pub fn validate_spec(spec: &GridSpec) -> Result<(), kelvin_grid::GridError> {
-    spec.validate_keys(&|k| validate_key(k).map_err(|e| e.to_string()))?;
+    spec.validate_keys(&|k| Ok(validate_key(k)?))?;
     spec.validate_configs(&|p| {
-        let cfg = point_config(p).map_err(|e| e.to_string())?;
+        let cfg = point_config(p)?;
         match p
             .ages_gyr
             .iter()
             .find(|&&a| a > cfg.run.age_gyr * (1.0 + 1e-12))
         {
-            Some(a) => Err(format!(
-                "sample age {a} Gyr is past the run's end, run.age_gyr = {} Gyr (raise \
-                 run.age_gyr or drop the age)",
-                cfg.run.age_gyr
-            )),
+            Some(&a) => Err(AgePastEnd {
+                age_gyr: a,
+                end_gyr: cfg.run.age_gyr,
+            }
+            .into()),
             None => Ok(()),
         }
     })?;
@@ -114,14 +141,14 @@ fn interpolate(a: &[(&'static str, f64)], b: &[(&'static str, f64)], w: f64) -> 
 }
 
 /// Evolves one grid point and samples its history.
-pub fn run_point(point: &RunPoint, tables: &SharedTables) -> Result<RunResult, String> {
-    let cfg = point_config(point).map_err(|e| e.to_string())?;
+pub fn run_point(point: &RunPoint, tables: &SharedTables) -> Result<RunResult, GridRunError> {
+    let cfg = point_config(point)?;
     let mut s = Sampler::new(point.ages_gyr.iter().map(|a| a * 1.0e9).collect());
-    let summary = evolve_in_memory(&cfg, tables, &mut s).map_err(|e| e.to_string())?;
+    let summary = evolve_in_memory(&cfg, tables, &mut s)?;
     if summary.steps == 0 {
         // Stopped before its first step (no bound initial model, outside the tables): no
         // result, so a failed point with the reason, not an `ok` row of empty cells.
-        return Err(crate::run::RunError::NotEvolved { stop: summary.stop }.to_string());
+        return Err(RunError::NotEvolved { stop: summary.stop }.into());
     }
     let mut samples = Vec::new();
     for (i, age_gyr) in point.ages_gyr.iter().enumerate() {
