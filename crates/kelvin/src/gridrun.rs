@@ -16,9 +16,15 @@ pub enum GridRunError {
     #[error(transparent)]
     Config(#[from] ConfigError),
     /// The run could not be set up or evolved, or it stopped before its first step
-    /// ([`RunError::NotEvolved`]: no result).
+    /// ([`RunError::NotEvolved`]: no result). Boxed: a `RunError` is large.
     #[error(transparent)]
-    Run(#[from] RunError),
+    Run(Box<RunError>),
+}
+
+impl From<RunError> for GridRunError {
+    fn from(e: RunError) -> Self {
+        GridRunError::Run(Box::new(e))
+    }
 }
 
 /// A grid point that samples an age after the end of its run (found by [`validate_spec`]).
