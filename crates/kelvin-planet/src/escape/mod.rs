@@ -92,7 +92,7 @@ pub enum EscapeFormula {
     /// rr-limited rate, combined by [`EscapeMode`] (default).
     #[default]
     Cr16,
-    /// The rate a public MESA driver of the CR16 code lineage imposes (physics_params.md
+    /// The rate a public MESA driver of the CR16 code lineage imposes (docs/physics-params.md
     /// §8c): Ṁ = ε π F_XUV R_p³/(G M_p), i.e. K = 1, R_EUV = R_p, energy-limited only
     /// ([`EscapeMode`] and the rr-limited parameters are not used).
     LineageEnergyLimited,

@@ -2,7 +2,7 @@
 //!
 //! CR16 §2.3 assume a Sun-like host with the XUV evolution of Ribas et al. (2005)
 //! ([`ribas05`]); the CR16-lineage MESA code uses a different EUV law
-//! (log₁₀ L_EUV = 29.12 − 1.24 log₁₀(t/Gyr), physics_params §4), offered as
+//! (log₁₀ L_EUV = 29.12 − 1.24 log₁₀(t/Gyr), docs/physics-params.md §4), offered as
 //! [`XuvLaw::Cr16Lineage`]. The bolometric luminosity is constant (L☉ by default); a power
 //! law in age is also implemented ([`LuminosityHistory::PowerLaw`]). Ages are the host's
 //! age, taken equal to the planet's age (CR16 §2.1 reset both to zero after re-inflation).
@@ -127,9 +127,9 @@ pub enum XuvHistory {
     /// Ribas et al. (2005), saturated before 0.1 Gyr (CR16 §2.3).
     #[default]
     Ribas05,
-    /// [`XuvLaw::ribas05_unsaturated`] (physics_params.md §8c).
+    /// [`XuvLaw::ribas05_unsaturated`] (docs/physics-params.md §8c).
     Ribas05Unsaturated,
-    /// The CR16 lineage's EUV law (physics_params.md §4), held at its 10 Myr value before.
+    /// The CR16 lineage's EUV law (docs/physics-params.md §4), held at its 10 Myr value before.
     Cr16Lineage,
     /// Jackson et al. (2012) Table 2, row by the host's (B−V)₀.
     Jackson12,
@@ -201,7 +201,7 @@ pub enum XuvLaw {
         /// Saturation age t_sat \[Gyr\]: constant flux before it.
         t_sat_gyr: f64,
     },
-    /// CR16-lineage code (`imalsky/PlanetSuite` `run_star_extras.f`, physics_params §4):
+    /// CR16-lineage code (`imalsky/PlanetSuite` `run_star_extras.f`, docs/physics-params.md §4):
     /// log₁₀ L_EUV [erg s⁻¹] = c − s log₁₀(t/Gyr), F = L_EUV/(4πa²); c = 29.12, s = 1.24,
     /// no saturation in that code (46.9 erg cm⁻² s⁻¹ at 1 AU and 1 Gyr).
     Cr16Lineage {
@@ -214,7 +214,7 @@ pub enum XuvLaw {
         t_sat_gyr: Option<f64>,
     },
     /// The Ribas et al. (2005) law without saturation, with an age offset, as a public MESA
-    /// driver of the CR16 code lineage writes it (physics_params.md §8c):
+    /// driver of the CR16 code lineage writes it (docs/physics-params.md §8c):
     /// F(1 AU) = F₀ ((t + t₀)/Gyr)^(−β), F₀ = 29.7 erg cm⁻² s⁻¹, β = 1.23, t₀ = 1 Myr (the
     /// offset only keeps the law finite at t = 0). At 10 Myr it is 15× the saturated law.
     Ribas05Unsaturated {

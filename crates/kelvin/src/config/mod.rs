@@ -256,7 +256,7 @@ impl Documented for PlanetConfig {
         FieldDoc {
             key: "core_radius",
             unit: "-",
-            doc: "core mass-radius relation: cr16_fits (CR16 §2.1 fits of Rogers et al. 2011: rocky 0.97 M^0.28, icerock 1.27 M^0.27; icerock5050 Fortney, Marley & Barnes 2007 eqs. 7-8 with ice fraction 1/2), rogers_v40_10pa (rocky cores only: the Rogers 'Planet model v40' table, 30% Fe/70% silicate, at P_ext = 10 Pa, as a public MESA driver of the CR16 code lineage reads it, physics_params.md §8d; monotone log M-log R interpolation, 0.1-100 M_earth, masses outside refused; 3.5% below 0.97 M^0.28 at 20 M_earth), lineage_v40 (the v40 table for rocky cores, cr16_fits for the others, whose lineage table is not public; what preset cr16_lineage sets), cr16_power_laws (CR16 §2.1's power laws for every core, 1.27 M^0.27 also for the 50/50 core) or fmb07_eq7 (ice-bearing cores only: FMB07 eq. 7 with ice fraction 0.67 for icerock, CR16 §2.1's 67% H2O, and 1/2 for icerock5050); default lineage_v40",
+            doc: "core mass-radius relation: cr16_fits (CR16 §2.1 fits of Rogers et al. 2011: rocky 0.97 M^0.28, icerock 1.27 M^0.27; icerock5050 Fortney, Marley & Barnes 2007 eqs. 7-8 with ice fraction 1/2), rogers_v40_10pa (rocky cores only: the Rogers 'Planet model v40' table, 30% Fe/70% silicate, at P_ext = 10 Pa, as a public MESA driver of the CR16 code lineage reads it, docs/physics-params.md §8d; monotone log M-log R interpolation, 0.1-100 M_earth, masses outside refused; 3.5% below 0.97 M^0.28 at 20 M_earth), lineage_v40 (the v40 table for rocky cores, cr16_fits for the others, whose lineage table is not public; what preset cr16_lineage sets), cr16_power_laws (CR16 §2.1's power laws for every core, 1.27 M^0.27 also for the 50/50 core) or fmb07_eq7 (ice-bearing cores only: FMB07 eq. 7 with ice fraction 0.67 for icerock, CR16 §2.1's 67% H2O, and 1/2 for icerock5050); default lineage_v40",
         },
     ];
 }
@@ -388,7 +388,7 @@ impl Documented for HostConfig {
         FieldDoc {
             key: "flux_unit",
             unit: "-",
-            doc: "the Sun behind L_sun (luminosity_lsun) and F_earth (planet.flux_fearth): iau2015 (IAU 2015 nominal L_sun = 3.828e33 erg/s, F_earth = L_sun/(4 pi AU^2) = 1.361e6 erg cm^-2 s^-1) or sun5800k (a public MESA driver of the CR16 code lineage, physics_params.md §8a: L_sun = 4 pi R_sun^2 sigma (5800 K)^4 = 3.906e33 erg/s with R_sun = 6.9598e10 cm; its orbits put 10 F_earth at 0.32 AU (AU = 1.496e13 cm), so F_earth = sigma 5800^4 (R_sun/AU)^2 / (10 x 0.32^2) = 1.356e6 erg cm^-2 s^-1); default sun5800k, with the lineage's atmosphere (docs/decisions.md)",
+            doc: "the Sun behind L_sun (luminosity_lsun) and F_earth (planet.flux_fearth): iau2015 (IAU 2015 nominal L_sun = 3.828e33 erg/s, F_earth = L_sun/(4 pi AU^2) = 1.361e6 erg cm^-2 s^-1) or sun5800k (a public MESA driver of the CR16 code lineage, docs/physics-params.md §8a: L_sun = 4 pi R_sun^2 sigma (5800 K)^4 = 3.906e33 erg/s with R_sun = 6.9598e10 cm; its orbits put 10 F_earth at 0.32 AU (AU = 1.496e13 cm), so F_earth = sigma 5800^4 (R_sun/AU)^2 / (10 x 0.32^2) = 1.356e6 erg cm^-2 s^-1); default sun5800k, with the lineage's atmosphere (docs/decisions.md)",
         },
         FieldDoc {
             key: "b_minus_v",
@@ -485,11 +485,11 @@ pub struct AtmConfig {
 }
 
 /// The run defaults of the boundary are the CR16 lineage's evolve-phase atmosphere and
-/// irradiation (physics_params.md §8a–b; docs/decisions.md): κ_v = 1/300 cm² g⁻¹, the
+/// irradiation (docs/physics-params.md §8a–b; docs/decisions.md): κ_v = 1/300 cm² g⁻¹, the
 /// Rogers & Seager (2010) thermal opacity, A = 0.1, τ = 2/3. (The library's own
 /// `Guillot10Params::default()` keeps MESA's κ_v = 4e-3, the tables and A = 0.)
 pub const DEFAULT_KAPPA_V_CM2_G: f64 = 1.0 / 300.0;
-/// Default Bond albedo: the lineage's one constant for every planet (physics_params.md §8a).
+/// Default Bond albedo: the lineage's one constant for every planet (docs/physics-params.md §8a).
 pub const DEFAULT_BOND_ALBEDO: f64 = 0.1;
 
 impl Default for AtmConfig {
@@ -515,17 +515,17 @@ impl Documented for AtmConfig {
         FieldDoc {
             key: "kappa_v_cm2_g",
             unit: "cm^2 g^-1",
-            doc: "visible opacity kappa_v of Guillot (2010) eq. 49; default 1/300, the CR16 lineage's evolve inlist (1/column depth of 300 g cm^-2, physics_params.md §8b); MESA's atm_irradiated_kap_v is 4e-3",
+            doc: "visible opacity kappa_v of Guillot (2010) eq. 49; default 1/300, the CR16 lineage's evolve inlist (1/column depth of 300 g cm^-2, docs/physics-params.md §8b); MESA's atm_irradiated_kap_v is 4e-3",
         },
         FieldDoc {
             key: "bond_albedo",
             unit: "",
-            doc: "Bond albedo, T_eq^4 = (1 - A) F / (4 sigma); default 0.1, the one constant of the CR16 lineage's population driver (physics_params.md §8a; CR16 §2.2 cite Fortney et al. 2007, whose values were not located)",
+            doc: "Bond albedo, T_eq^4 = (1 - A) F / (4 sigma); default 0.1, the one constant of the CR16 lineage's population driver (docs/physics-params.md §8a; CR16 §2.2 cite Fortney et al. 2007, whose values were not located)",
         },
         FieldDoc {
             key: "thermal_opacity",
             unit: "-",
-            doc: "thermal opacity kappa_th of the boundary (tau_boundary = kappa_th P/g, gamma = kappa_v/kappa_th) and the atmosphere above it: tables (the [kap] opacities) or rogers_seager10 (Rogers & Seager 2010 fit, kappa_th = 10^-7.32 P^0.68 T^0.45 cm^2 g^-1, P in dyn cm^-2, T in K, as the fixed-tau boundary of a public MESA driver of the CR16 code lineage, physics_params.md §2d, §8b); default rogers_seager10",
+            doc: "thermal opacity kappa_th of the boundary (tau_boundary = kappa_th P/g, gamma = kappa_v/kappa_th) and the atmosphere above it: tables (the [kap] opacities) or rogers_seager10 (Rogers & Seager 2010 fit, kappa_th = 10^-7.32 P^0.68 T^0.45 cm^2 g^-1, P in dyn cm^-2, T in K, as the fixed-tau boundary of a public MESA driver of the CR16 code lineage, docs/physics-params.md §2d, §8b); default rogers_seager10",
         },
     ];
 }
@@ -643,7 +643,7 @@ impl Documented for EscapeConfig {
         FieldDoc {
             key: "xuv",
             unit: "-",
-            doc: "host XUV history: ribas05 (Ribas et al. 2005: 29.7 (t/Gyr)^-1.23 erg cm^-2 s^-1 at 1 AU, saturated before 0.1 Gyr), ribas05_unsaturated (29.7 ((t + 1 Myr)/Gyr)^-1.23 at 1 AU, no saturation, as the mass-loss routine of a public MESA driver of the CR16 code lineage, physics_params.md §8c; 15x ribas05 at 10 Myr) cr16_lineage (log10 L_EUV = 29.12 - 1.24 log10 t/Gyr of another lineage file, physics_params.md §4, held at its 10 Myr value before 10 Myr), jackson12 (Jackson et al. 2012 Table 2: L_X/L_bol saturated then decaying as t^-alpha, row by host.b_minus_v, times the host's L_bol(t); L_EUV from L_X by Sanz-Forcada et al. 2011 eq. 3), sanz_forcada11 (Sanz-Forcada et al. 2011 eqs. 3 and 5: L_X = 6.3e-4 L_bol before tau_i = 2.03e20 L_bol^-0.65 Gyr, then 1.89e28 (t/Gyr)^-1.55 erg/s; log10 L_EUV = 4.80 + 0.860 log10 L_X) or tu15_slow / tu15_medium / tu15_fast (Tu et al. 2015 rotation tracks of a 1 M_sun star, 10th/50th/90th percentile initial rotation: L_X = 2.0e31 t^-1.12, 2.6e32 t^-1.42, 2.3e36 t^-2.50 and L_EUV = 7.4e31 t^-0.96, 4.8e32 t^-1.22, 1.2e36 t^-2.15 erg/s, t in Myr, held at their values at t_sat = 5.7, 23, 226 Myr; host.mass_msun 0.95-1.05); the last five give L_XUV = L_X + L_EUV in erg/s and F_XUV = L_XUV/(4 pi a^2), host.xuv_scaling unused",
+            doc: "host XUV history: ribas05 (Ribas et al. 2005: 29.7 (t/Gyr)^-1.23 erg cm^-2 s^-1 at 1 AU, saturated before 0.1 Gyr), ribas05_unsaturated (29.7 ((t + 1 Myr)/Gyr)^-1.23 at 1 AU, no saturation, as the mass-loss routine of a public MESA driver of the CR16 code lineage, docs/physics-params.md §8c; 15x ribas05 at 10 Myr) cr16_lineage (log10 L_EUV = 29.12 - 1.24 log10 t/Gyr of another lineage file, docs/physics-params.md §4, held at its 10 Myr value before 10 Myr), jackson12 (Jackson et al. 2012 Table 2: L_X/L_bol saturated then decaying as t^-alpha, row by host.b_minus_v, times the host's L_bol(t); L_EUV from L_X by Sanz-Forcada et al. 2011 eq. 3), sanz_forcada11 (Sanz-Forcada et al. 2011 eqs. 3 and 5: L_X = 6.3e-4 L_bol before tau_i = 2.03e20 L_bol^-0.65 Gyr, then 1.89e28 (t/Gyr)^-1.55 erg/s; log10 L_EUV = 4.80 + 0.860 log10 L_X) or tu15_slow / tu15_medium / tu15_fast (Tu et al. 2015 rotation tracks of a 1 M_sun star, 10th/50th/90th percentile initial rotation: L_X = 2.0e31 t^-1.12, 2.6e32 t^-1.42, 2.3e36 t^-2.50 and L_EUV = 7.4e31 t^-0.96, 4.8e32 t^-1.22, 1.2e36 t^-2.15 erg/s, t in Myr, held at their values at t_sat = 5.7, 23, 226 Myr; host.mass_msun 0.95-1.05); the last five give L_XUV = L_X + L_EUV in erg/s and F_XUV = L_XUV/(4 pi a^2), host.xuv_scaling unused",
         },
         FieldDoc {
             key: "rr_requires_sonic_point_above_base",
@@ -653,7 +653,7 @@ impl Documented for EscapeConfig {
         FieldDoc {
             key: "formula",
             unit: "-",
-            doc: "escape formula: cr16 (CR16 eqs. 1-3 as printed: energy-limited eps pi F R_p R_EUV^2/(G M_p K_tide) and MC09 rr-limited, combined by `regime`) or lineage_energy_limited (a public MESA driver of the CR16 code lineage, physics_params.md §8c: Mdot = eps pi F_XUV R_p^3/(G M_p), K_tide = 1, R_EUV = R_p, energy-limited only; `regime` and the rr-limited keys unused)",
+            doc: "escape formula: cr16 (CR16 eqs. 1-3 as printed: energy-limited eps pi F R_p R_EUV^2/(G M_p K_tide) and MC09 rr-limited, combined by `regime`) or lineage_energy_limited (a public MESA driver of the CR16 code lineage, docs/physics-params.md §8c: Mdot = eps pi F_XUV R_p^3/(G M_p), K_tide = 1, R_EUV = R_p, energy-limited only; `regime` and the rr-limited keys unused)",
         },
         FieldDoc {
             key: "model",

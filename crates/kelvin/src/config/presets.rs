@@ -30,7 +30,7 @@ pub struct Preset {
 /// Every preset.
 pub const PRESETS: &[Preset] = &[Preset {
     name: "cr16_lineage",
-    doc: "the choices of public MESA drivers of the CR16 code lineage (physics_params.md §8): evidence about CR16's runs, not a fact about them",
+    doc: "the choices of public MESA drivers of the CR16 code lineage (docs/physics-params.md §8): evidence about CR16's runs, not a fact about them",
     settings: &[
         PresetSetting {
             section: "host",
