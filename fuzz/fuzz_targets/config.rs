@@ -1,9 +1,8 @@
-//! The TOML run configuration (`crates/kelvin/src/config.rs`).
+//! The TOML run configuration (`crates/kelvin/src/config/`).
 //!
 //! Input: the text of a config file. Checks that parsing, validation and assembling a run
-//! never panic, and that a parsed config survives the serialise/parse round trip the grid
-//! runner relies on (`kelvin::gridrun::point_config` writes each grid point's config as TOML
-//! and parses it again).
+//! never panic, and that a parsed config survives the serialise/parse round trip a run
+//! directory relies on (`config.toml` is written with the run and read again by `--resume`).
 #![no_main]
 
 use kelvin::config::Config;
@@ -32,8 +31,8 @@ fuzz_target!(|data: &[u8]| {
         }
     };
 
-    // Validation and the objects built from a valid config.
-    let valid = physics::validate(&cfg).map_err(|e| e.to_string()).is_ok();
+    // A parsed config is checked (`Config::check`); a run also needs the planet's keys.
+    let valid = cfg.required_planet().map_err(|e| e.to_string()).is_ok();
     let _ = cfg.controls.validate().map_err(|e| e.to_string());
     if let Ok(comp) = physics::composition(&cfg.eos) {
         let _ = physics::planet_spec(&cfg, comp).resolve();

@@ -26,9 +26,9 @@ fn spec() -> &'static GridSpec {
     })
 }
 
-fn runner(p: &kelvin_grid::RunPoint) -> Result<RunResult, String> {
+fn runner(p: &kelvin_grid::RunPoint) -> Result<RunResult, kelvin_grid::BoxError> {
     if p.run_id % 5 == 3 {
-        return Err(format!("stand-in failure of run {}", p.run_id));
+        return Err(format!("stand-in failure of run {}", p.run_id).into());
     }
     Ok(RunResult {
         samples: p
