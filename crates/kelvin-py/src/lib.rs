@@ -275,17 +275,6 @@ fn normalise(key: &str, v: toml::Value) -> toml::Value {
     }
 }
 
-fn merge_tables(base: &mut toml::Table, over: toml::Table) {
-    for (k, v) in over {
-        match (base.get_mut(&k), v) {
-            (Some(toml::Value::Table(b)), toml::Value::Table(o)) => merge_tables(b, o),
-            (_, v) => {
-                base.insert(k, v);
-            }
-        }
-    }
-}
-
 /// The configuration of `kelvin.evolve(config, **keys)` as the CLI builds it from a file and
 /// flags: the file (or dict) first, its preset, then the keywords (`a_au` and `flux_fearth`
 /// replace each other, as the flags do); validated.
@@ -317,7 +306,7 @@ fn resolve(
         (false, true) => remove_key(&mut base, "planet.a_au"),
         (false, false) => {}
     }
-    merge_tables(&mut base, over);
+    kelvin::config::merge(&mut base, over);
     let config_err = |e: kelvin::config::ConfigError| ConfigError::new_err(e.to_string());
     let cfg = Config::from_table(base, &origin).map_err(config_err)?;
     cfg.required_planet().map_err(config_err)?;
@@ -880,7 +869,7 @@ fn population_csv(
             }
         }
         let mut cfg = shared.clone();
-        merge_tables(&mut cfg, own);
+        kelvin::config::merge(&mut cfg, own);
         let ages = match &ages_gyr {
             Some(a) => a.clone(),
             // the end of this planet's run: its configuration's run.age_gyr (an invalid

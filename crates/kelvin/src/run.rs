@@ -587,16 +587,8 @@ fn finish_run_dir(
     track: &Track,
     cfg: &Config,
 ) -> Result<RunOutput, RunError> {
-    match write_run_files(staged.path(), track, cfg) {
-        Ok(out) => {
-            staged.commit()?;
-            Ok(out)
-        }
-        Err(e) => {
-            staged.abandon();
-            Err(e)
-        }
-    }
+    let written = write_run_files(staged.path(), track, cfg);
+    staged.finish(written)
 }
 
 /// The run-directory sink of a [`Track`]: writes history.data, history.csv, the profiles,

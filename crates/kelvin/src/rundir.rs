@@ -329,7 +329,22 @@ impl StagedRunDir {
         Ok(())
     }
 
-    /// Removes the staging directory and releases the lock (a run that yields nothing).
+    /// Commits when `result` is `Ok`, abandons otherwise: the target is whole or untouched.
+    pub fn finish<T, E: From<RunDirError>>(self, result: Result<T, E>) -> Result<T, E> {
+        match result {
+            Ok(out) => {
+                self.commit()?;
+                Ok(out)
+            }
+            Err(e) => {
+                self.abandon();
+                Err(e)
+            }
+        }
+    }
+
+    /// Removes the staging directory and releases the lock (a run that yields nothing); the
+    /// target is untouched.
     pub fn abandon(mut self) {
         let _ = std::fs::remove_dir_all(&self.staging);
         self.release();

@@ -244,16 +244,7 @@ impl Track {
             }
             crate::run::write_run_files(staged.path(), self, &cfg)
         })();
-        match result {
-            Ok(out) => {
-                staged.commit()?;
-                Ok(out)
-            }
-            Err(e) => {
-                staged.abandon();
-                Err(e)
-            }
-        }
+        staged.finish(result)
     }
 }
 

@@ -725,8 +725,9 @@ pub fn sections() -> Vec<(&'static str, &'static [FieldDoc])> {
     ]
 }
 
-/// Merges `over` into `base`, section by section (keys of `over` win).
-fn merge(base: &mut toml::Table, over: toml::Table) {
+/// Merges `over` into `base`, section by section (keys of `over` win): how presets, files and
+/// Python's config dicts are layered.
+pub fn merge(base: &mut toml::Table, over: toml::Table) {
     for (k, v) in over {
         match (base.get_mut(&k), v) {
             (Some(toml::Value::Table(b)), toml::Value::Table(o)) => merge(b, o),
