@@ -16,6 +16,28 @@ pub fn t_eq4_k4(f_bol_erg_cm2_s: f64, bond_albedo: f64) -> f64 {
     (1.0 - bond_albedo) * f_bol_erg_cm2_s / (4.0 * SIGMA_SB_CGS)
 }
 
+/// The irradiation of a planet: the bolometric stellar flux at its orbit (normal incidence,
+/// before albedo) and its Bond albedo, the one pair from which T_eq is formed.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct Irradiation {
+    /// Bolometric flux at the orbit [erg cm⁻² s⁻¹], ≥ 0.
+    pub f_bol_erg_cm2_s: f64,
+    /// Bond albedo A, in [0, 1).
+    pub bond_albedo: f64,
+}
+
+impl Irradiation {
+    /// T_eq [K] ([`t_eq_k`]).
+    pub fn t_eq_k(&self) -> f64 {
+        t_eq_k(self.f_bol_erg_cm2_s, self.bond_albedo)
+    }
+
+    /// T_eq⁴ [K⁴] ([`t_eq4_k4`]).
+    pub fn t_eq4_k4(&self) -> f64 {
+        t_eq4_k4(self.f_bol_erg_cm2_s, self.bond_albedo)
+    }
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;

@@ -1,5 +1,6 @@
 //! Shared ground of kelvin: physical constants, small numerical kernels, the composition type
-//! and the traits (`Eos`, `Opacity`) through which the solver talks to the microphysics.
+//! and the physics contract: the traits through which the solver talks to the microphysics
+//! (`Eos`, `Opacity`) and to the planet's boundary, core, host star and escape ([`physics`]).
 //!
 //! Everything here is cgs; logarithms are natural (`ln_`) unless named `log10_`.
 #![deny(missing_docs)]
@@ -11,8 +12,13 @@ pub mod eos;
 pub mod irradiation;
 pub mod math;
 pub mod opacity;
+pub mod physics;
 pub mod suggest;
 
 pub use composition::{Composition, CompositionError};
 pub use eos::{Dpt, Eos, EosError, EosState};
 pub use opacity::{KapError, KapState, Opacity};
+pub use physics::{
+    Boundary, BoundaryInput, CoreModel, EscapeInput, EscapeRate, EscapeRegime, HostStar, MassLoss,
+    OuterBoundary, PhysicsError,
+};

@@ -16,8 +16,9 @@ use kelvin_api::constants::YEAR_S;
 use serde::{Deserialize, Serialize};
 
 /// Version of the binary form written by [`Checkpoint::to_bytes`]; [`Checkpoint::from_bytes`]
-/// reads only this version.
-pub const CHECKPOINT_FORMAT_VERSION: u32 = 2;
+/// reads only this version. Version 3: the planet description has no core kind (the core is
+/// the physics' own, [`kelvin_api::CoreModel`]).
+pub const CHECKPOINT_FORMAT_VERSION: u32 = 3;
 
 const MAGIC: [u8; 8] = *b"KELVINCP";
 const HEADER_LEN: usize = 16;

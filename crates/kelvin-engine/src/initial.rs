@@ -19,6 +19,7 @@ use crate::model::{MeshFunction, Model};
 use crate::physics::Physics;
 use crate::solver::{self, Context, Mode, NewtonSettings, System, S_UNIT};
 use kelvin_api::constants::G_CGS;
+use kelvin_api::irradiation::Irradiation;
 use kelvin_api::Composition;
 use std::f64::consts::PI;
 
@@ -35,10 +36,8 @@ pub struct Setup<'a> {
     pub r_core_cm: f64,
     /// Envelope mass [g].
     pub m_env_g: f64,
-    /// Bolometric flux at the planet [erg cm⁻² s⁻¹].
-    pub f_bol: f64,
-    /// Bond albedo.
-    pub albedo: f64,
+    /// Bolometric flux at the planet and Bond albedo.
+    pub irradiation: Irradiation,
     /// Hill radius [cm].
     pub r_hill_cm: f64,
     /// Largest radius of an acceptable bound static model [cm] (see
@@ -51,6 +50,16 @@ pub struct Setup<'a> {
     /// found, this tells a table edge from a physically unbound envelope). `None` to not
     /// record.
     pub domain_log: Option<&'a std::cell::RefCell<Option<String>>>,
+}
+
+impl Setup<'_> {
+    /// This planet's irradiation at another bolometric flux (the flux continuation).
+    fn at_flux(&self, f_bol_erg_cm2_s: f64) -> Irradiation {
+        Irradiation {
+            f_bol_erg_cm2_s,
+            ..self.irradiation
+        }
+    }
 }
 
 /// ln T on the adiabat s(ln P, ln T) = s at ln P, by Newton in ln T (c_p > 0).
@@ -180,8 +189,7 @@ fn shoot(set: &Setup<'_>, r_surf: f64, l: f64, s_c: f64, keep: bool) -> Result<S
         phys: set.phys,
         comp: set.comp,
         age_s: 0.0,
-        f_bol: set.f_bol,
-        albedo: set.albedo,
+        irradiation: set.irradiation,
         l_scale: l,
         mode: Mode::StaticEntropy(s_c),
         boundary_guess: None,
@@ -467,7 +475,7 @@ fn find_radius(
                              F_bol = {:.4e} erg/cm2/s: {e}",
                             s_c / S_UNIT,
                             ln_r.exp(),
-                            set.f_bol
+                            set.irradiation.f_bol_erg_cm2_s
                         ));
                     }
                 }
@@ -796,7 +804,7 @@ fn with_tiny_core_cap<'a>(set: &Setup<'a>) -> Setup<'a> {
         return *set;
     }
     // T_eq⁴ = (1 − A) F / (4σ); R_Bondi = G M_p μ m_u / (2 k T_eq).
-    let t_eq_k = kelvin_api::irradiation::t_eq_k(set.f_bol, set.albedo).max(1.0);
+    let t_eq_k = set.irradiation.t_eq_k().max(1.0);
     let r_bondi_cm = G_CGS * m_p * BONDI_MU * kelvin_api::constants::M_U_CGS
         / (2.0 * kelvin_api::constants::K_BOLTZMANN_CGS * t_eq_k);
     let cap_cm = (set.controls.initial_max_hill_fraction * set.r_hill_cm)
@@ -931,9 +939,12 @@ pub fn hottest_bound(
     let direct = hottest_bound_direct(&set, s_lo, s_hi, tol)?;
     let near_cap = photo_radius(&direct.model) >= NEAR_CAP_FRACTION * set.r_max_cm;
     if direct.open_above && !near_cap && direct.s_kb + tol < s_hi {
-        if let Ok(Some((s2, m2))) =
-            continue_in_flux_capped(&set, direct.s_kb, s_hi, 1e-3 * set.f_bol)
-        {
+        if let Ok(Some((s2, m2))) = continue_in_flux_capped(
+            &set,
+            direct.s_kb,
+            s_hi,
+            1e-3 * set.irradiation.f_bol_erg_cm2_s,
+        ) {
             if s2 > direct.s_kb {
                 return Ok((s2, m2));
             }
@@ -955,8 +966,7 @@ fn solve_static(
         phys: set.phys,
         comp: set.comp,
         age_s: 0.0,
-        f_bol: set.f_bol,
-        albedo: set.albedo,
+        irradiation: set.irradiation,
         l_scale,
         mode: Mode::StaticEntropy(s_c),
         boundary_guess: None,
@@ -1036,14 +1046,14 @@ fn continue_in_flux_capped(
     s_hi: f64,
     f_min: f64,
 ) -> Result<Option<(f64, StaticModel)>, EngineError> {
-    let target = set.f_bol;
+    let target = set.irradiation.f_bol_erg_cm2_s;
     let mut f_start = target / 10.0;
     let mut start = None;
     while f_start >= f_min {
         // Trials at a lower flux say nothing about the planet's own irradiation: do not
         // log their microphysics errors.
         let low = Setup {
-            f_bol: f_start,
+            irradiation: set.at_flux(f_start),
             domain_log: None,
             ..*set
         };
@@ -1062,7 +1072,7 @@ fn continue_in_flux_capped(
     while f < target {
         let f_next = (f * factor).min(target);
         let step = Setup {
-            f_bol: f_next,
+            irradiation: set.at_flux(f_next),
             ..*set
         };
         match relax_static(&step, &sm.model, s_kb) {
@@ -1079,7 +1089,10 @@ fn continue_in_flux_capped(
                     if s_kb < s_lo {
                         return Ok(None);
                     }
-                    let here = Setup { f_bol: f, ..*set };
+                    let here = Setup {
+                        irradiation: set.at_flux(f),
+                        ..*set
+                    };
                     match relax_static(&here, &sm.model, s_kb) {
                         Ok(next) => sm = next,
                         Err(_) => return Ok(None),

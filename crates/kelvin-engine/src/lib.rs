@@ -4,9 +4,9 @@
 //! with four unknowns per zone (ln r, L, ln P, ln T), BDF2 in time, by Newton
 //! iteration with the analytic block-tridiagonal Jacobian (Henyey, Forbes & Gould 1964;
 //! Kippenhahn, Weigert & Weiss 2012, ch. 12; Paxton et al. 2011 §6). Physics comes in
-//! through traits: [`kelvin_api::Eos`], [`kelvin_api::Opacity`] and the engine-side
-//! [`OuterBoundary`], [`CoreModel`], [`HostStar`], [`MassLoss`] (implemented by thin adapters
-//! over `kelvin-planet`, or by the stand-ins in [`testing`]).
+//! through the traits of [`kelvin_api`] alone: `Eos`, `Opacity`, [`OuterBoundary`],
+//! [`CoreModel`], [`HostStar`], [`MassLoss`] (implemented by `kelvin-planet`, or by the
+//! stand-ins in [`testing`]); the engine depends on no physics crate.
 //!
 //! Entry points: [`evolve`] (one planet), [`evolve_with_checkpoints`] and [`resume`] (the
 //! same with exact restarts from a [`Checkpoint`]).
@@ -19,8 +19,6 @@
     clippy::neg_cmp_op_on_partial_ord
 )]
 
-#[cfg(feature = "cr16")]
-pub mod adapters;
 pub mod blocktri;
 pub mod checkpoint;
 pub mod controls;
@@ -47,4 +45,4 @@ pub use physics::{
     Boundary, BoundaryInput, CoreModel, EscapeInput, EscapeRate, EscapeRegime, HostStar, MassLoss,
     OuterBoundary, Physics,
 };
-pub use planet::{cr16_s_max_kb, CoreKind, InitialState, PlanetSpec};
+pub use planet::{cr16_s_max_kb, InitialState, PlanetSpec};

@@ -5,19 +5,6 @@ use kelvin_api::constants::{AU_CGS, F_EARTH_CGS, M_EARTH_CGS, R_EARTH_CGS, YEAR_
 use kelvin_api::Composition;
 use serde::{Deserialize, Serialize};
 
-/// Heavy-element interior composition (CR16 §2.1, Table 1).
-#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Deserialize, Default)]
-#[serde(rename_all = "snake_case")]
-pub enum CoreKind {
-    /// Earth-like: 70 % silicates, 30 % Fe (Rogers et al. 2011).
-    #[default]
-    Rocky,
-    /// Ice–rock: 67 % H₂O, 23 % silicates, 10 % Fe.
-    IceRock,
-    /// 50 % ice, 50 % rock (CR16 Table 1, after Fortney et al. 2007).
-    IceRock5050,
-}
-
 /// How the initial envelope is set (CR16 §2.1).
 #[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize, Default)]
 #[serde(rename_all = "snake_case")]
@@ -49,8 +36,6 @@ pub struct PlanetSpec {
     pub f_env: Option<f64>,
     /// Envelope mass [M⊕].
     pub envelope_mass_mearth: Option<f64>,
-    /// Core composition.
-    pub core_kind: CoreKind,
     /// Orbital distance [AU].
     pub a_au: Option<f64>,
     /// Bolometric flux at the planet [F⊕] (sets the orbit from the host's luminosity at
@@ -75,7 +60,6 @@ impl Default for PlanetSpec {
             mass_mearth: Some(5.0),
             f_env: Some(0.02),
             envelope_mass_mearth: None,
-            core_kind: CoreKind::Rocky,
             a_au: Some(0.1),
             flux_fearth: None,
             bond_albedo: 0.0,

@@ -27,6 +27,7 @@ use crate::mlt::{self, Convection, Transport};
 use crate::model::Model;
 use crate::physics::{Boundary, BoundaryInput, Physics};
 use kelvin_api::constants::{A_RAD_CGS, C_LIGHT_CGS, G_CGS, K_BOLTZMANN_CGS, M_U_CGS};
+use kelvin_api::irradiation::Irradiation;
 use kelvin_api::Composition;
 use serde::{Deserialize, Serialize};
 use std::f64::consts::PI;
@@ -151,10 +152,8 @@ pub struct Context<'a> {
     pub comp: &'a Composition,
     /// Age at the end of the step [s].
     pub age_s: f64,
-    /// Bolometric flux at the planet [erg cm⁻² s⁻¹].
-    pub f_bol: f64,
-    /// Bond albedo.
-    pub albedo: f64,
+    /// Bolometric flux at the planet and Bond albedo.
+    pub irradiation: Irradiation,
     /// Luminosity scale L_s [erg s⁻¹].
     pub l_scale: f64,
     /// Equation mode.
@@ -244,8 +243,7 @@ pub fn eval_boundary(
         r_cm: r0,
         m_g: m_total,
         age_s: ctx.age_s,
-        f_bol_erg_cm2_s: ctx.f_bol,
-        bond_albedo: ctx.albedo,
+        irradiation: ctx.irradiation,
         guess: ctx.boundary_guess,
     };
     let b = ctx.phys.boundary.eval(
@@ -284,8 +282,7 @@ pub fn fill_photospheres(
         r_cm: model.ln_r[0].exp(),
         m_g: model.m_total_g(),
         age_s: ctx.age_s,
-        f_bol_erg_cm2_s: ctx.f_bol,
-        bond_albedo: ctx.albedo,
+        irradiation: ctx.irradiation,
         guess: Some((sys.boundary.ln_p, sys.boundary.ln_t)),
     };
     let mut b = ctx.phys.boundary.photospheres(

@@ -6,13 +6,12 @@
     clippy::needless_range_loop
 )]
 
-mod common;
-use common::setup_static;
 use kelvin_api::constants::{G_CGS, M_EARTH_CGS, YEAR_S};
 use kelvin_api::Composition;
 use kelvin_engine::mlt::Transport;
 use kelvin_engine::remesh;
 use kelvin_engine::solver::{self, Context, Mode};
+use kelvin_engine::testing::checks::{self as common, setup_static};
 use kelvin_engine::testing::standin_physics;
 use kelvin_engine::*;
 use std::f64::consts::PI;

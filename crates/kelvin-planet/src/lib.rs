@@ -12,6 +12,7 @@
 #![deny(missing_docs)]
 
 pub mod atm;
+mod contract;
 pub mod escape;
 pub mod heavy_core;
 pub mod host;
@@ -21,9 +22,9 @@ pub use atm::{
     ThermalOpacity,
 };
 pub use escape::{
-    EfficiencyLaw, EscapeComponent, EscapeError, EscapeFormula, EscapeInput, EscapeMode,
-    EscapeModel, EscapeModelError, EscapeParams, EscapeRate, EscapeRegime, EscapeSuite,
-    MurrayClay09, SuiteInput, SuiteParams, SuiteRate, SuiteRegime,
+    Cr16Rates, EfficiencyLaw, EscapeComponent, EscapeError, EscapeFormula, EscapeInput, EscapeMode,
+    EscapeModel, EscapeModelError, EscapeParams, EscapeRegime, EscapeSuite, MurrayClay09,
+    SuiteParams, SuiteRate,
 };
 pub use heavy_core::{
     CoreError, CoreKind, CoreRadiusRelation, HeavyCore, HeavyCoreParams, RadiogenicParams,

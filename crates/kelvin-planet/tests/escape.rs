@@ -83,12 +83,18 @@ fn rate_scalings() {
 fn input(a_au: f64) -> EscapeInput {
     EscapeInput {
         m_p_g: mc09_m(),
-        r_p_cm: mc09_r(),
-        p_photo_dyn_cm2: 2e5,
-        t_photo_k: 1300.0,
+        r_visible_cm: mc09_r(),
+        p_visible: 2e5,
+        t_visible_k: 1300.0,
         f_xuv_erg_cm2_s: 1e4,
         a_cm: a_au * AU_CGS,
         m_star_g: M_SUN_CGS,
+        age_s: 0.0,
+        r_photo_cm: mc09_r(),
+        l_int_erg_s: 0.0,
+        t_eq_k: 0.0,
+        m_core_g: 0.0,
+        r_core_cm: 0.0,
     }
 }
 
@@ -197,11 +203,11 @@ fn lesser_rate_and_regimes() {
     })
     .unwrap();
     let r = off.rate(&input(0.05)).unwrap();
-    assert_eq!((r.mdot_g_s, r.regime), (0.0, EscapeRegime::Off));
+    assert_eq!((r.mdot_g_s, r.regime), (0.0, EscapeRegime::None));
     let mut dark = input(0.05);
     dark.f_xuv_erg_cm2_s = 0.0;
     let r = model.rate(&dark).unwrap();
-    assert_eq!((r.mdot_g_s, r.regime), (0.0, EscapeRegime::Off));
+    assert_eq!((r.mdot_g_s, r.regime), (0.0, EscapeRegime::None));
 }
 
 #[test]
@@ -220,9 +226,9 @@ fn bad_escape_input_is_a_typed_error() {
     type Case = (&'static str, fn(&mut EscapeInput));
     let cases: [Case; 7] = [
         ("m_p_g", |i| i.m_p_g = -1.0),
-        ("r_p_cm", |i| i.r_p_cm = 0.0),
-        ("p_photo_dyn_cm2", |i| i.p_photo_dyn_cm2 = f64::NAN),
-        ("t_photo_k", |i| i.t_photo_k = -5.0),
+        ("r_p_cm", |i| i.r_visible_cm = 0.0),
+        ("p_photo_dyn_cm2", |i| i.p_visible = f64::NAN),
+        ("t_photo_k", |i| i.t_visible_k = -5.0),
         ("f_xuv_erg_cm2_s", |i| i.f_xuv_erg_cm2_s = -1.0),
         ("a_cm", |i| i.a_cm = f64::INFINITY),
         ("m_star_g", |i| i.m_star_g = 0.0),
@@ -273,9 +279,9 @@ fn rr_limited_rate_needs_its_sonic_point_above_r_euv() {
     let cs = sound_speed_cm_s(1e4).unwrap();
     let mut puffy = input(0.1);
     puffy.m_p_g = 6.0 * 5.972e27;
-    puffy.r_p_cm = 8.0 * 6.371e8;
-    puffy.p_photo_dyn_cm2 = 1e4;
-    puffy.t_photo_k = 900.0;
+    puffy.r_visible_cm = 8.0 * 6.371e8;
+    puffy.p_visible = 1e4;
+    puffy.t_visible_k = 900.0;
     puffy.f_xuv_erg_cm2_s = 5e4;
     let r = model.rate(&puffy).unwrap();
     assert_relative_eq!(

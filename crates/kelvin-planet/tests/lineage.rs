@@ -325,12 +325,18 @@ fn lineage_energy_limited_rate_by_hand() {
     .unwrap();
     let input = EscapeInput {
         m_p_g: 3.0e28,
-        r_p_cm: 2.0e9,
-        p_photo_dyn_cm2: 1.0e3,
-        t_photo_k: 1000.0,
+        r_visible_cm: 2.0e9,
+        p_visible: 1.0e3,
+        t_visible_k: 1000.0,
         f_xuv_erg_cm2_s: 1000.0,
         a_cm: 0.1 * kelvin_api::constants::AU_CGS,
         m_star_g: kelvin_api::constants::M_SUN_CGS,
+        age_s: 0.0,
+        r_photo_cm: 2.0e9,
+        l_int_erg_s: 0.0,
+        t_eq_k: 0.0,
+        m_core_g: 0.0,
+        r_core_cm: 0.0,
     };
     let r = esc.rate(&input).unwrap();
     assert_relative_eq!(r.mdot_g_s, 1.2552e9, max_relative = 2e-4);

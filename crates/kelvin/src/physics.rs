@@ -111,59 +111,18 @@ pub fn core_radius_rearth(cfg: &Config, core_mass_mearth: f64) -> Result<f64, Bu
         .map_err(|e| BuildError::Planet(e.to_string()))
 }
 
-/// The escape models beyond CR16 ([`kelvin_planet::EscapeSuite`]) as the engine's mass-loss
-/// model: the τ_v = 1 level, F_XUV, L_int and T_eq from the engine; the core's mass and
-/// radius fixed for the run.
-struct SuiteEscape {
-    suite: kelvin_planet::EscapeSuite,
-    m_core_g: f64,
-    r_core_cm: f64,
-}
-
-impl kelvin_engine::MassLoss for SuiteEscape {
-    fn id(&self) -> &'static str {
-        kelvin_planet::EscapeSuite::ID
-    }
-
-    fn rate(
-        &self,
-        input: &kelvin_engine::EscapeInput,
-    ) -> Result<kelvin_engine::EscapeRate, kelvin_engine::PhysicsError> {
-        use kelvin_engine::adapters::{escape_error, planet_escape_input};
-        use kelvin_engine::EscapeRegime as R;
-        use kelvin_planet::{EscapeRegime as P, SuiteRegime as S};
-        let si = kelvin_planet::SuiteInput {
-            base: planet_escape_input(input),
-            age_s: input.age_s,
-            t_eq_k: input.t_eq_k,
-            l_int_erg_s: input.l_int_erg_s,
-            m_core_g: self.m_core_g,
-            r_core_cm: self.r_core_cm,
-        };
-        let r = self
-            .suite
-            .rate(&si)
-            .map_err(|e| escape_error(kelvin_planet::EscapeSuite::ID, e))?;
-        Ok(kelvin_engine::EscapeRate {
-            mdot_g_s: r.mdot_g_s,
-            regime: match r.regime {
-                _ if r.mdot_g_s <= 0.0 => R::None,
-                S::Cr16(P::EnergyLimited) => R::EnergyLimited,
-                S::Cr16(P::RecombinationLimited) => R::RecombinationLimited,
-                S::Cr16(_) => R::None,
-                S::HydroBased => R::HydroBased,
-                S::CorePowered => R::CorePowered,
-                S::BoilOff => R::BoilOff,
-            },
-        })
-    }
-}
+/// RK4 step in ln P of the τ = 2/3 and τ_v = 1 integrations above the boundary
+/// (`kelvin-planet`'s `photosphere_step_ln_p`, default 0.02). These run once per attempted
+/// step and were a third of the run time of a track at 0.02. At 0.1 the RK4 error (∝ h⁴)
+/// of the photospheric radius offset is ~6e-5 relative (checked against 0.02 on the CR16
+/// Table 2 cells); at 0.25 it is ~40× that, a few 1e-6 of R: on 60 population planets
+/// (mass loss on, R_p from τ_v = 1) the 4.5 Gyr radii moved by ≤ 9e-7 and the masses by
+/// ≤ 2e-8 against 0.1, for 8 % less time.
+pub const PHOTOSPHERE_STEP_LN_P: f64 = 0.25;
 
 /// The engine's planet description for a validated configuration.
 pub fn planet_spec(cfg: &Config, comp: Composition) -> kelvin_engine::PlanetSpec {
-    use crate::config::CoreChoice;
-    use kelvin_engine::{CoreKind, InitialState};
-    // The engine's own core kind (one of the mirror types issue 26 removes).
+    use kelvin_engine::InitialState;
     let p = &cfg.planet;
     let initial = match (
         p.initial_entropy_kb,
@@ -180,11 +139,6 @@ pub fn planet_spec(cfg: &Config, comp: Composition) -> kelvin_engine::PlanetSpec
         mass_mearth: p.mass_mearth,
         f_env: p.f_env,
         envelope_mass_mearth: None,
-        core_kind: match p.core {
-            CoreChoice::Rocky => CoreKind::Rocky,
-            CoreChoice::Icerock => CoreKind::IceRock,
-            CoreChoice::Icerock5050 => CoreKind::IceRock5050,
-        },
         a_au: p.a_au,
         // The engine counts fluxes in IAU F⊕; host.flux_unit = sun5800k has its own F⊕.
         flux_fearth: p.flux_fearth.map(|f| match cfg.host.flux_unit {
@@ -201,7 +155,6 @@ pub fn planet_spec(cfg: &Config, comp: Composition) -> kelvin_engine::PlanetSpec
 
 /// Builds the planet, physics and controls of one run from a configuration, sharing `tables`.
 pub fn build_run(cfg: &Config, tables: &SharedTables) -> Result<RunSetup, BuildError> {
-    use kelvin_engine::adapters::{Guillot10Boundary, HeavyCoreModel, PlanetEscape, PlanetHost};
     use kelvin_planet as kp;
     cfg.required_planet()?;
     let spec = planet_spec(cfg, tables.composition);
@@ -210,7 +163,8 @@ pub fn build_run(cfg: &Config, tables: &SharedTables) -> Result<RunSetup, BuildE
         tau_boundary: cfg.atm.tau_boundary,
         kappa_v_cm2_g: cfg.atm.kappa_v_cm2_g,
         thermal_opacity: cfg.atm.thermal_opacity,
-        ..kelvin_engine::adapters::atmosphere_params(cfg.atm.bond_albedo)
+        photosphere_step_ln_p: PHOTOSPHERE_STEP_LN_P,
+        ..kp::Guillot10Params::default()
     })
     .map_err(|e| BuildError::Planet(e.to_string()))?;
     let kind = cfg.planet.core.kind();
@@ -243,17 +197,17 @@ pub fn build_run(cfg: &Config, tables: &SharedTables) -> Result<RunSetup, BuildE
     };
     let components = cfg.escape.model.components().to_vec();
     let law = cfg.escape.efficiency_law;
-    // The CR16 model alone keeps the CR16 adapter (the default; bit-identical tracks).
+    // The CR16 model alone is CR16's escape itself; any other choice is a suite of them.
     let escape: Arc<dyn kelvin_engine::MassLoss> = if components == [kp::EscapeComponent::Cr16]
         && law == kp::EfficiencyLaw::Constant
         && !cfg.escape.boil_off
     {
-        Arc::new(PlanetEscape(
+        Arc::new(
             kp::MurrayClay09::new(escape_params).map_err(|e| BuildError::Planet(e.to_string()))?,
-        ))
+        )
     } else {
-        Arc::new(SuiteEscape {
-            suite: kp::EscapeSuite::new(kp::SuiteParams {
+        Arc::new(
+            kp::EscapeSuite::new(kp::SuiteParams {
                 components,
                 cr16: escape_params,
                 efficiency_law: law,
@@ -262,20 +216,15 @@ pub fn build_run(cfg: &Config, tables: &SharedTables) -> Result<RunSetup, BuildE
                 boil_off_end_s: cfg.escape.boil_off_end_myr * 1.0e6 * kelvin_api::constants::YEAR_S,
             })
             .map_err(|e| BuildError::Planet(e.to_string()))?,
-            m_core_g: resolved.m_core_g,
-            r_core_cm: core.radius_cm(),
-        })
+        )
     };
     let physics = kelvin_engine::Physics {
         eos: tables.eos.clone(),
         opacity: tables.opacity.clone(),
-        boundary: Arc::new(Guillot10Boundary(atm)),
-        core: Arc::new(HeavyCoreModel {
-            core,
-            // CR16 eq. 4's −c_v M_core dT/dt, off with `planet.core_luminosity = false`.
-            thermal_inertia: cfg.planet.core_luminosity,
-        }),
-        host: Arc::new(PlanetHost(host)),
+        boundary: Arc::new(atm),
+        // CR16 eq. 4's −c_v M_core dT/dt and L_radio, off with `planet.core_luminosity = false`.
+        core: Arc::new(core),
+        host: Arc::new(host),
         escape: Some(escape),
     };
     Ok(RunSetup {

@@ -9,6 +9,7 @@ use crate::initial::{self, Setup};
 use crate::physics::Physics;
 use crate::planet::{cr16_s_max_kb, PlanetSpec};
 use kelvin_api::constants::{M_EARTH_CGS, R_EARTH_CGS};
+use kelvin_api::irradiation::Irradiation;
 
 /// Per-run fixed quantities.
 pub(super) struct Run<'a> {
@@ -78,7 +79,11 @@ impl<'a> Prepared<'a> {
         };
         let f_bol0 = f_bol(phys, &orbit, 0.0)?;
         // Radius cap of a bound initial model: a fraction of min(Hill, Bondi at T_eq).
-        let t_eq = kelvin_api::irradiation::t_eq_k(f_bol0, spec.bond_albedo);
+        let t_eq = Irradiation {
+            f_bol_erg_cm2_s: f_bol0,
+            bond_albedo: spec.bond_albedo,
+        }
+        .t_eq_k();
         let r_bondi = bondi_radius_cm(m_p, t_eq); // as Prepared::t_eq_k
         let r_max_other_cm = (controls.initial_max_bondi_fraction * r_bondi)
             .min(controls.initial_max_core_radii * r_core);
@@ -124,7 +129,15 @@ impl<'a> Prepared<'a> {
 
     /// Equilibrium temperature at age 0 [K] (the Bondi radius's temperature).
     pub(super) fn t_eq_k(&self) -> f64 {
-        kelvin_api::irradiation::t_eq_k(self.f_bol0, self.run.spec.bond_albedo)
+        self.irradiation0().t_eq_k()
+    }
+
+    /// The irradiation at age 0.
+    pub(super) fn irradiation0(&self) -> Irradiation {
+        Irradiation {
+            f_bol_erg_cm2_s: self.f_bol0,
+            bond_albedo: self.run.spec.bond_albedo,
+        }
     }
 
     /// The set-up of an initial model of this planet at age 0.
@@ -136,8 +149,7 @@ impl<'a> Prepared<'a> {
             m_core_g: self.m_core_g,
             r_core_cm: self.r_core,
             m_env_g: self.m_env_g,
-            f_bol: self.f_bol0,
-            albedo: self.run.spec.bond_albedo,
+            irradiation: self.irradiation0(),
             r_hill_cm: self.run.orbit.r_hill_cm,
             controls: self.run.controls,
             domain_log: Some(&self.domain_log),

@@ -72,6 +72,8 @@ pub(super) fn rate_at_start(
                 m_star_g: phys.host.mass_g(),
                 l_int_erg_s: model.l[0],
                 t_eq_k: b.t_eq_k,
+                m_core_g: model.m_core_g,
+                r_core_cm: model.r_core_cm,
             };
             escape_input = Some(input);
             rate = match esc.rate(&input) {

@@ -145,17 +145,23 @@ fn build_initial(
                             set.controls.initial_s_tolerance_kb,
                         ) {
                             Ok(x) => Ok(Some(x)),
-                            Err(EngineError::InitialModel { .. }) => {
-                                initial::continue_in_flux(set, s_lo, s_law, 1e-3 * set.f_bol)
-                            }
+                            Err(EngineError::InitialModel { .. }) => initial::continue_in_flux(
+                                set,
+                                s_lo,
+                                s_law,
+                                1e-3 * set.irradiation.f_bol_erg_cm2_s,
+                            ),
                             Err(e) => Err(e),
                         }
                     }
                     // Fallback: relax a model found at a lower irradiation (down to 1e-3 of
                     // the planet's flux) to this one.
-                    Err(EngineError::InitialModel { .. }) => {
-                        initial::continue_in_flux(set, s_lo, s_law, 1e-3 * set.f_bol)
-                    }
+                    Err(EngineError::InitialModel { .. }) => initial::continue_in_flux(
+                        set,
+                        s_lo,
+                        s_law,
+                        1e-3 * set.irradiation.f_bol_erg_cm2_s,
+                    ),
                     Err(e) => Err(e),
                 }
                 .map(|found| {

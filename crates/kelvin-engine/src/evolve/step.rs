@@ -12,6 +12,7 @@ use crate::physics::EscapeRate;
 use crate::remesh;
 use crate::solver::{self, Context, Mode, NewtonFailure, NewtonSettings, System};
 use kelvin_api::constants::SIGMA_SB_CGS;
+use kelvin_api::irradiation::Irradiation;
 use std::f64::consts::PI;
 
 /// The outcome of one attempted step (MESA's protocol).
@@ -191,8 +192,10 @@ pub(super) fn attempt_step(
         phys,
         comp,
         age_s: trial.age_s,
-        f_bol: fb,
-        albedo: run.spec.bond_albedo,
+        irradiation: Irradiation {
+            f_bol_erg_cm2_s: fb,
+            bond_albedo: run.spec.bond_albedo,
+        },
         l_scale,
         mode: Mode::Evolve {
             dt_s: dt_eff,

@@ -160,13 +160,6 @@ pub struct Guillot10Params {
     /// default `atm_irradiated_kap_v` (CR16 §2 use "the default MESA input options unless
     /// otherwise stated"; Owen & Wu's value is not known, docs/physics-params.md §2d).
     pub kappa_v_cm2_g: f64,
-    /// Bond albedo A, in [0, 1): T_eq⁴ = (1 − A) F / (4σ). Default 0. CR16 §2.2 take
-    /// albedos "from Fortney et al. (2007)", but no FMB07 albedo table was located
-    /// (docs/physics-params.md §3). The FMB07 distance-table temperature labels (1960, 1300, 875 K
-    /// at 0.02, 0.045, 0.1 AU; UNCONFIRMED, reference/literature §8) imply A ≈ 0.02–0.04 for
-    /// the close-in orbits where CR16's sub-Neptunes sit, so 0 is within a few per cent in
-    /// T_eq⁴ there; the CR16-lineage PlanetSuite script uses 0.20 instead.
-    pub bond_albedo: f64,
     /// Maximum Newton iterations of the boundary solve (default 60).
     pub max_newton_iterations: u32,
     /// Convergence threshold on the residuals (in ln τ and ln T⁴) of the boundary solve
@@ -228,7 +221,6 @@ impl Default for Guillot10Params {
         Self {
             tau_boundary: 2.0 / 3.0,
             kappa_v_cm2_g: 4.0e-3,
-            bond_albedo: 0.0,
             max_newton_iterations: 60,
             newton_tolerance: 1e-12,
             photosphere_step_ln_p: 0.02,
@@ -371,7 +363,6 @@ impl Guillot10 {
     pub fn new(params: Guillot10Params) -> Result<Self, AtmError> {
         check("tau_boundary", params.tau_boundary, Req::Positive)?;
         check("kappa_v_cm2_g", params.kappa_v_cm2_g, Req::Positive)?;
-        check("bond_albedo", params.bond_albedo, Req::UnitInterval)?;
         check("newton_tolerance", params.newton_tolerance, Req::Positive)?;
         check(
             "photosphere_step_ln_p",
@@ -391,12 +382,6 @@ impl Guillot10 {
     /// The parameters.
     pub fn params(&self) -> &Guillot10Params {
         &self.params
-    }
-
-    /// T_eq from the bolometric flux with this atmosphere's Bond albedo
-    /// (see [`t_eq_from_flux`]).
-    pub fn t_eq_k(&self, flux_erg_cm2_s: f64) -> Result<f64, AtmError> {
-        t_eq_from_flux(flux_erg_cm2_s, self.params.bond_albedo)
     }
 
     /// EOS and opacity at (ln P, ln T): ln ρ, ln κ and ∂ ln κ/∂(ln P, ln T).

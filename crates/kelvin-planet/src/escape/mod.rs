@@ -18,10 +18,14 @@ pub mod murray_clay09;
 pub mod owen_wu17;
 pub mod suite;
 
+/// The planet state an escape rate depends on and the regime that set it: the contract's
+/// types ([`kelvin_api::physics`]). CR16 §2.3 evaluate R_p, P_photo and T_photo at the
+/// visible photosphere τ_v = 1 (`r_visible_cm`, `p_visible`, `t_visible_k`).
+pub use kelvin_api::physics::{EscapeInput, EscapeRegime};
 pub use murray_clay09::MurrayClay09;
 pub use suite::{
-    EfficiencyLaw, EscapeComponent, EscapeModel, EscapeModelError, EscapeSuite, SuiteInput,
-    SuiteParams, SuiteRate, SuiteRegime,
+    EfficiencyLaw, EscapeComponent, EscapeModel, EscapeModelError, EscapeSuite, SuiteParams,
+    SuiteRate,
 };
 
 use crate::Req;
@@ -108,29 +112,6 @@ impl EscapeFormula {
     }
 }
 
-/// The regime that set the imposed rate.
-#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Deserialize)]
-#[serde(rename_all = "snake_case")]
-pub enum EscapeRegime {
-    /// Energy-limited (CR16 eq. 1).
-    EnergyLimited,
-    /// Radiation/recombination-limited (CR16 eq. 3).
-    RecombinationLimited,
-    /// Escape switched off (or zero XUV flux).
-    Off,
-}
-
-impl EscapeRegime {
-    /// Name for output columns.
-    pub fn name(self) -> &'static str {
-        match self {
-            EscapeRegime::EnergyLimited => "energy_limited",
-            EscapeRegime::RecombinationLimited => "recombination_limited",
-            EscapeRegime::Off => "off",
-        }
-    }
-}
-
 /// Parameters of the escape model (config section `escape`, id `murray_clay09`).
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
 #[serde(default, deny_unknown_fields)]
@@ -179,28 +160,9 @@ impl Default for EscapeParams {
     }
 }
 
-/// The planet and irradiation state the escape rate depends on (cgs).
+/// The CR16 escape rate and everything it was built from.
 #[derive(Debug, Clone, Copy, PartialEq)]
-pub struct EscapeInput {
-    /// Planet mass M_p \[g\], > 0.
-    pub m_p_g: f64,
-    /// Radius of the visible photosphere (τ_v = 1) R_p \[cm\], > 0.
-    pub r_p_cm: f64,
-    /// Pressure at the visible photosphere P_photo [dyn cm⁻²], > 0.
-    pub p_photo_dyn_cm2: f64,
-    /// Temperature at the visible photosphere T_photo \[K\], > 0.
-    pub t_photo_k: f64,
-    /// XUV flux at the planet F_XUV [erg cm⁻² s⁻¹], ≥ 0.
-    pub f_xuv_erg_cm2_s: f64,
-    /// Orbital semi-major axis a \[cm\], > 0.
-    pub a_cm: f64,
-    /// Host mass M_* \[g\], > 0.
-    pub m_star_g: f64,
-}
-
-/// The escape rate and everything it was built from.
-#[derive(Debug, Clone, Copy, PartialEq)]
-pub struct EscapeRate {
+pub struct Cr16Rates {
     /// Imposed mass-loss rate Ṁ [g s⁻¹], ≥ 0 (positive = loss).
     pub mdot_g_s: f64,
     /// Which regime set it.

@@ -3,7 +3,7 @@
 //! imposed.
 
 use super::{check, erkaev07, r_euv_cm, EscapeError, EscapeInput, EscapeMode, EscapeParams};
-use super::{EscapeFormula, EscapeRate, EscapeRegime};
+use super::{Cr16Rates, EscapeFormula, EscapeRegime};
 use crate::Req;
 use kelvin_api::constants::{EV_CGS, G_CGS, K_BOLTZMANN_CGS, M_HYDROGEN_CGS};
 use std::f64::consts::PI;
@@ -108,17 +108,17 @@ impl MurrayClay09 {
         m: f64,
         r: f64,
         f: f64,
-    ) -> Result<EscapeRate, EscapeError> {
+    ) -> Result<Cr16Rates, EscapeError> {
         let p = &self.params;
         let el = lineage_energy_limited_g_s(p.efficiency, f, r, m)?;
         let r_hill = erkaev07::r_hill_cm(input.a_cm, m, input.m_star_g)?;
         let cs = sound_speed_cm_s(p.t_wind_k)?;
         let (mdot, regime) = if f == 0.0 || p.mode == EscapeMode::Off {
-            (0.0, EscapeRegime::Off)
+            (0.0, EscapeRegime::None)
         } else {
             (el, EscapeRegime::EnergyLimited)
         };
-        Ok(EscapeRate {
+        Ok(Cr16Rates {
             mdot_g_s: mdot,
             regime,
             mdot_energy_limited_g_s: el,
@@ -134,10 +134,10 @@ impl MurrayClay09 {
     }
 
     /// Both rates and the imposed one for a planet state (see the module docs).
-    pub fn rate(&self, input: &EscapeInput) -> Result<EscapeRate, EscapeError> {
+    pub fn rate(&self, input: &EscapeInput) -> Result<Cr16Rates, EscapeError> {
         let p = &self.params;
         let m = check("m_p_g", input.m_p_g, Req::Positive)?;
-        let r = check("r_p_cm", input.r_p_cm, Req::Positive)?;
+        let r = check("r_p_cm", input.r_visible_cm, Req::Positive)?;
         let f = check("f_xuv_erg_cm2_s", input.f_xuv_erg_cm2_s, Req::NonNegative)?;
         if p.formula == EscapeFormula::LineageEnergyLimited {
             return self.lineage_rate(input, m, r, f);
@@ -145,8 +145,8 @@ impl MurrayClay09 {
         let (r_euv, floored, p_euv, h) = r_euv_cm(
             m,
             r,
-            input.p_photo_dyn_cm2,
-            input.t_photo_k,
+            input.p_visible,
+            input.t_visible_k,
             self.sigma_nu0_cm2(),
         )?;
         let r_hill = erkaev07::r_hill_cm(input.a_cm, m, input.m_star_g)?;
@@ -163,10 +163,10 @@ impl MurrayClay09 {
         // MC09 eq. 20 needs the sonic point above R_EUV (λ > 2); below, energy-limited.
         let rr_valid = !p.rr_requires_sonic_point_above_base || lambda_euv > 2.0;
         let (mdot, regime) = if f == 0.0 {
-            (0.0, EscapeRegime::Off)
+            (0.0, EscapeRegime::None)
         } else {
             match p.mode {
-                EscapeMode::Off => (0.0, EscapeRegime::Off),
+                EscapeMode::Off => (0.0, EscapeRegime::None),
                 EscapeMode::EnergyLimited => (el, EscapeRegime::EnergyLimited),
                 EscapeMode::RecombinationLimited => (rr, EscapeRegime::RecombinationLimited),
                 EscapeMode::Lesser => {
@@ -178,7 +178,7 @@ impl MurrayClay09 {
                 }
             }
         };
-        Ok(EscapeRate {
+        Ok(Cr16Rates {
             mdot_g_s: mdot,
             regime,
             mdot_energy_limited_g_s: el,

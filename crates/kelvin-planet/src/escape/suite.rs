@@ -140,19 +140,6 @@ pub enum EfficiencyLaw {
     OwenWu17,
 }
 
-/// Which regime set the imposed rate of a suite.
-#[derive(Debug, Clone, Copy, PartialEq, Eq)]
-pub enum SuiteRegime {
-    /// A CR16 regime (energy-limited, recombination-limited or off).
-    Cr16(EscapeRegime),
-    /// Kubyshkina et al. (2018).
-    HydroBased,
-    /// Core-powered, Bondi- or energy-limited.
-    CorePowered,
-    /// Boil-off (Owen & Wu 2016).
-    BoilOff,
-}
-
 /// Parameters of an [`EscapeSuite`].
 #[derive(Debug, Clone, PartialEq)]
 pub struct SuiteParams {
@@ -171,30 +158,13 @@ pub struct SuiteParams {
     pub boil_off_end_s: f64,
 }
 
-/// What a suite is evaluated at: the CR16 inputs and what the other models need.
-#[derive(Debug, Clone, Copy, PartialEq)]
-pub struct SuiteInput {
-    /// The CR16 inputs (M_p, τ_v = 1 level, F_XUV, orbit, host mass).
-    pub base: EscapeInput,
-    /// Planet age \[s\].
-    pub age_s: f64,
-    /// Equilibrium temperature \[K\].
-    pub t_eq_k: f64,
-    /// Intrinsic luminosity of the planet L_int [erg s⁻¹] (may be ≤ 0).
-    pub l_int_erg_s: f64,
-    /// Core mass \[g\].
-    pub m_core_g: f64,
-    /// Core radius \[cm\].
-    pub r_core_cm: f64,
-}
-
 /// The imposed rate of a suite and each model's own rate (NaN if not evaluated).
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct SuiteRate {
     /// Imposed Ṁ [g s⁻¹].
     pub mdot_g_s: f64,
     /// Which regime set it.
-    pub regime: SuiteRegime,
+    pub regime: EscapeRegime,
     /// The CR16 rate.
     pub cr16_g_s: f64,
     /// The Kubyshkina et al. (2018) rate.
@@ -237,18 +207,18 @@ impl EscapeSuite {
     }
 
     /// The imposed rate: the largest of the chosen models (boil-off first, if on and active).
-    pub fn rate(&self, input: &SuiteInput) -> Result<SuiteRate, EscapeError> {
+    pub fn rate(&self, input: &EscapeInput) -> Result<SuiteRate, EscapeError> {
         let p = &self.params;
-        let b = &input.base;
+        let b = input;
         let mut out = SuiteRate {
             mdot_g_s: 0.0,
-            regime: SuiteRegime::Cr16(EscapeRegime::Off),
+            regime: EscapeRegime::None,
             cr16_g_s: f64::NAN,
             kubyshkina18_g_s: f64::NAN,
             core_powered_g_s: f64::NAN,
             boil_off_g_s: f64::NAN,
         };
-        let offer = |out: &mut SuiteRate, mdot: f64, regime: SuiteRegime| {
+        let offer = |out: &mut SuiteRate, mdot: f64, regime: EscapeRegime| {
             if mdot > out.mdot_g_s {
                 out.mdot_g_s = mdot;
                 out.regime = regime;
@@ -258,9 +228,9 @@ impl EscapeSuite {
         let cp = if needs_bondi {
             Some(gs19::rate(
                 b.m_p_g,
-                b.r_p_cm,
-                b.p_photo_dyn_cm2,
-                b.t_photo_k,
+                b.r_visible_cm,
+                b.p_visible,
+                b.t_visible_k,
                 input.t_eq_k,
                 p.core_powered_mu,
                 input.l_int_erg_s,
@@ -276,7 +246,7 @@ impl EscapeSuite {
                 let bo = gs19::boil_off_g_s(cp.mdot_bondi_g_s, m_env, input.age_s);
                 out.boil_off_g_s = bo;
                 if bo > 0.0 {
-                    offer(&mut out, bo, SuiteRegime::BoilOff);
+                    offer(&mut out, bo, EscapeRegime::BoilOff);
                     return Ok(out);
                 }
             }
@@ -287,8 +257,10 @@ impl EscapeSuite {
                     let r = match p.efficiency_law {
                         EfficiencyLaw::Constant => self.cr16.rate(b)?,
                         EfficiencyLaw::OwenWu17 => {
-                            let eta =
-                                owen_wu17::efficiency(owen_wu17::v_esc_cm_s(b.m_p_g, b.r_p_cm)?)?;
+                            let eta = owen_wu17::efficiency(owen_wu17::v_esc_cm_s(
+                                b.m_p_g,
+                                b.r_visible_cm,
+                            )?)?;
                             MurrayClay09::new(EscapeParams {
                                 efficiency: eta,
                                 ..p.cr16.clone()
@@ -297,17 +269,23 @@ impl EscapeSuite {
                         }
                     };
                     out.cr16_g_s = r.mdot_g_s;
-                    offer(&mut out, r.mdot_g_s, SuiteRegime::Cr16(r.regime));
+                    offer(&mut out, r.mdot_g_s, r.regime);
                 }
                 EscapeComponent::Kubyshkina18 => {
-                    let r = k18::rate(b.m_p_g, b.r_p_cm, input.t_eq_k, b.a_cm, b.f_xuv_erg_cm2_s)?;
+                    let r = k18::rate(
+                        b.m_p_g,
+                        b.r_visible_cm,
+                        input.t_eq_k,
+                        b.a_cm,
+                        b.f_xuv_erg_cm2_s,
+                    )?;
                     out.kubyshkina18_g_s = r.mdot_g_s;
-                    offer(&mut out, r.mdot_g_s, SuiteRegime::HydroBased);
+                    offer(&mut out, r.mdot_g_s, EscapeRegime::HydroBased);
                 }
                 EscapeComponent::CorePowered => {
                     if let Some(cp) = &cp {
                         out.core_powered_g_s = cp.mdot_g_s;
-                        offer(&mut out, cp.mdot_g_s, SuiteRegime::CorePowered);
+                        offer(&mut out, cp.mdot_g_s, EscapeRegime::CorePowered);
                     }
                 }
             }
@@ -321,20 +299,19 @@ mod tests {
     use super::*;
     use kelvin_api::constants::{AU_CGS, M_EARTH_CGS, M_SUN_CGS, R_EARTH_CGS};
 
-    fn input() -> SuiteInput {
-        SuiteInput {
-            base: EscapeInput {
-                m_p_g: 6.0 * M_EARTH_CGS,
-                r_p_cm: 2.5 * R_EARTH_CGS,
-                p_photo_dyn_cm2: 1.0e4,
-                t_photo_k: 900.0,
-                f_xuv_erg_cm2_s: 500.0,
-                a_cm: 0.1 * AU_CGS,
-                m_star_g: M_SUN_CGS,
-            },
+    fn input() -> EscapeInput {
+        EscapeInput {
             age_s: 3.15e15,
-            t_eq_k: 880.0,
+            m_p_g: 6.0 * M_EARTH_CGS,
+            r_visible_cm: 2.5 * R_EARTH_CGS,
+            p_visible: 1.0e4,
+            t_visible_k: 900.0,
+            r_photo_cm: 2.5 * R_EARTH_CGS,
+            f_xuv_erg_cm2_s: 500.0,
+            a_cm: 0.1 * AU_CGS,
+            m_star_g: M_SUN_CGS,
             l_int_erg_s: 1.0e24,
+            t_eq_k: 880.0,
             m_core_g: 5.7 * M_EARTH_CGS,
             r_core_cm: 1.55 * R_EARTH_CGS,
         }
@@ -371,7 +348,7 @@ mod tests {
         assert_eq!(both.mdot_g_s, a.max(b));
         let alone = MurrayClay09::new(EscapeParams::default())
             .unwrap()
-            .rate(&i.base)
+            .rate(&i)
             .unwrap();
         assert_eq!(a, alone.mdot_g_s);
     }
@@ -381,8 +358,8 @@ mod tests {
     #[test]
     fn boil_off_phase_ends() {
         let mut i = input();
-        i.base.p_photo_dyn_cm2 = 1.0e7;
-        i.base.r_p_cm = 8.0 * R_EARTH_CGS;
+        i.p_visible = 1.0e7;
+        i.r_visible_cm = 8.0 * R_EARTH_CGS;
         let mk = |end: f64| {
             EscapeSuite::new(SuiteParams {
                 components: vec![EscapeComponent::CorePowered],
@@ -395,19 +372,19 @@ mod tests {
             .unwrap()
         };
         let on = mk(1.0e16).rate(&i).unwrap();
-        assert_eq!(on.regime, SuiteRegime::BoilOff);
+        assert_eq!(on.regime, EscapeRegime::BoilOff);
         let (bondi, _) = gs19::bondi_limited_g_s(
-            i.base.m_p_g,
-            i.base.r_p_cm,
-            i.base.p_photo_dyn_cm2,
-            i.base.t_photo_k,
+            i.m_p_g,
+            i.r_visible_cm,
+            i.p_visible,
+            i.t_visible_k,
             i.t_eq_k,
             gs19::MU_DEFAULT,
         )
         .unwrap();
         assert_eq!(on.mdot_g_s, bondi);
         let off = mk(1.0e15).rate(&i).unwrap();
-        assert_eq!(off.regime, SuiteRegime::CorePowered);
+        assert_eq!(off.regime, EscapeRegime::CorePowered);
         assert!(off.mdot_g_s < on.mdot_g_s);
     }
 

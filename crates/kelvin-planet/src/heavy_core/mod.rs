@@ -393,6 +393,10 @@ impl HeavyCore {
     pub fn mean_density_g_cm3(&self) -> f64 {
         self.mass_g / (4.0 / 3.0 * std::f64::consts::PI * self.radius_cm.powi(3))
     }
+    /// Whether the thermal-inertia term −c_v M_core dT/dt of CR16 eq. 4 is on.
+    pub fn thermal_inertia(&self) -> bool {
+        self.thermal_inertia
+    }
     /// Total heat capacity c_v M_core [erg K⁻¹].
     pub fn heat_capacity_erg_k(&self) -> f64 {
         self.c_v * self.mass_g

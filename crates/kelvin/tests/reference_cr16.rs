@@ -1,21 +1,17 @@
-//! Reference tests with the real CR16 physics (SCvH95, MESA r7623 opacities, Guillot 2010
-//! boundary, Rogers et al. 2011 core, Ribas et al. 2005 host) against published numbers.
+//! Reference tests of the assembly `kelvin evolve` runs (SCvH95, MESA r7623 opacities,
+//! Guillot 2010 boundary, Rogers et al. 2011 core, Ribas et al. 2005 host), with CR16's
+//! printed choices ([`common::PRINTED`]), against published numbers.
 #![allow(
     clippy::unwrap_used,
     clippy::expect_used,
     clippy::panic,
     clippy::needless_range_loop
 )]
-#![cfg(feature = "cr16")]
 
-use kelvin_engine::adapters::Cr16Tables;
-use kelvin_engine::*;
-use std::sync::OnceLock;
+mod common;
 
-fn tables() -> &'static Cr16Tables {
-    static T: OnceLock<Cr16Tables> = OnceLock::new();
-    T.get_or_init(|| Cr16Tables::load().unwrap())
-}
+use common::printed_run;
+use kelvin::engine::*;
 
 /// CR16 Table 2 (the project's transcription in reference/table2_rocky_10gyr_radii.csv).
 fn table2(flux: f64, mass: f64, f_env: f64) -> f64 {
@@ -35,17 +31,22 @@ fn table2(flux: f64, mass: f64, f_env: f64) -> f64 {
 }
 
 fn radius_at_10_gyr(flux: f64, mass: f64, f_env: f64, controls: &Controls) -> (f64, RunSummary) {
-    let spec = PlanetSpec {
-        a_au: None,
-        flux_fearth: Some(flux),
-        mass_loss: false,
-        max_age_yr: 1e10,
-        ..PlanetSpec::with_total_mass(mass, f_env)
-    };
-    let phys = tables().physics_for(&spec).unwrap();
-    let s = evolve(&spec, &phys, controls, &mut NullObserver).unwrap();
+    let run = printed_run(&planet_at_flux(flux, mass, f_env));
+    let s = evolve(&run.spec, &run.physics, controls, &mut NullObserver).unwrap();
     assert_eq!(s.stop, StopReason::MaxAge, "{s:?}");
     (s.final_row.as_ref().unwrap().radius_rearth, s)
+}
+
+/// The keys of a planet of `mass` [M⊕] with envelope fraction `f_env` at `flux` [F⊕], no
+/// mass loss, to 10 Gyr.
+fn planet_at_flux(flux: f64, mass: f64, f_env: f64) -> [(&'static str, String); 5] {
+    [
+        ("planet.mass_mearth", mass.to_string()),
+        ("planet.f_env", f_env.to_string()),
+        ("planet.flux_fearth", flux.to_string()),
+        ("run.mass_loss", "false".into()),
+        ("run.age_gyr", "10.0".into()),
+    ]
 }
 
 fn check_table2_cells(cells: &[(f64, f64, f64)]) {
@@ -84,17 +85,20 @@ fn jupiter_radius_at_4_56_gyr() {
     // Jupiter: 317.8 M⊕ with a 10 M⊕ rocky core at 5.2 AU, no mass loss, 4.56 Gyr.
     // Expected 11.2 R⊕ (the brief's value; the equatorial radius 71 492 km is 11.21 R⊕ with
     // R⊕ = 6378.1 km, the IAU 2015 nominal equatorial radii). Our radius is at τ = 2/3.
-    let spec = PlanetSpec {
-        core_mass_mearth: Some(10.0),
-        mass_mearth: Some(317.8),
-        f_env: None,
-        a_au: Some(5.2),
-        mass_loss: false,
-        max_age_yr: 4.56e9,
-        ..PlanetSpec::default()
-    };
-    let phys = tables().physics_for(&spec).unwrap();
-    let s = evolve(&spec, &phys, &Controls::default(), &mut NullObserver).unwrap();
+    let run = printed_run::<String>(&[
+        ("planet.mass_mearth", "317.8".into()),
+        ("planet.f_env", (1.0 - 10.0 / 317.8f64).to_string()),
+        ("planet.a_au", "5.2".into()),
+        ("run.mass_loss", "false".into()),
+        ("run.age_gyr", "4.56".into()),
+    ]);
+    let s = evolve(
+        &run.spec,
+        &run.physics,
+        &Controls::default(),
+        &mut NullObserver,
+    )
+    .unwrap();
     assert_eq!(s.stop, StopReason::MaxAge);
     let row = s.final_row.unwrap();
     println!(
@@ -138,9 +142,12 @@ fn stripping_age_with_mass_loss_is_converged_in_time_step() {
     // step) must move the stripping age by less than 5 % (forward-Euler Ṁ moved it by 12 %
     // per halving before the second-order rate extrapolation).
     let run = |controls: &Controls| -> (f64, usize) {
-        let spec = PlanetSpec::default();
-        let phys = tables().physics_for(&spec).unwrap();
-        let s = evolve(&spec, &phys, controls, &mut NullObserver).unwrap();
+        let run = printed_run::<String>(&[
+            ("planet.mass_mearth", "5.0".into()),
+            ("planet.f_env", "0.02".into()),
+            ("planet.a_au", "0.1".into()),
+        ]);
+        let s = evolve(&run.spec, &run.physics, controls, &mut NullObserver).unwrap();
         match s.stop {
             StopReason::EnvelopeStripped { age_yr } => (age_yr, s.steps),
             other => panic!("expected stripping, got {other:?}"),
@@ -174,16 +181,9 @@ fn thin_envelopes_at_0p1_fearth_within_5_percent() {
     check_table2_cells(&[(0.1, 2.0, 0.0005), (0.1, 1.5, 0.005)]);
     // Only the kept attempt reaches the observer: one initial model, model numbers
     // increasing by one, ages increasing.
-    let spec = PlanetSpec {
-        a_au: None,
-        flux_fearth: Some(0.1),
-        mass_loss: false,
-        max_age_yr: 1e10,
-        ..PlanetSpec::with_total_mass(2.0, 0.0005)
-    };
-    let phys = tables().physics_for(&spec).unwrap();
+    let run = printed_run(&planet_at_flux(0.1, 2.0, 0.0005));
     let mut rec = HistoryRecorder::default();
-    let s = evolve(&spec, &phys, &Controls::default(), &mut rec).unwrap();
+    let s = evolve(&run.spec, &run.physics, &Controls::default(), &mut rec).unwrap();
     assert_eq!(s.stop, StopReason::MaxAge);
     // The start is colder than the hottest bound envelope of CR16's law.
     assert!(
@@ -205,25 +205,16 @@ fn thin_envelopes_at_0p1_fearth_within_5_percent() {
 /// follow it to a bare core rather than stop at the boundary.
 #[test]
 fn kepler_36b_loses_its_envelope() {
-    use kelvin_planet as kp;
-    let spec = PlanetSpec {
-        a_au: Some(0.1153),
-        flux_fearth: None,
-        mass_loss: true,
-        max_age_yr: 1e10,
-        ..PlanetSpec::with_total_mass(4.45, 0.22)
-    };
-    let mut phys = tables().physics_for(&spec).unwrap();
-    let host = kp::Host::new(kp::HostParams {
-        mass_msun: 1.071,
-        luminosity: kp::LuminosityHistory::Constant { l_bol_lsun: 2.91 },
-        xuv_scaling: kp::XuvScaling::Solar,
-        ..kp::HostParams::default()
-    })
-    .unwrap();
-    phys.host = std::sync::Arc::new(kelvin_engine::adapters::PlanetHost(host));
+    let run = printed_run::<String>(&[
+        ("planet.mass_mearth", "4.45".into()),
+        ("planet.f_env", "0.22".into()),
+        ("planet.a_au", "0.1153".into()),
+        ("host.mass_msun", "1.071".into()),
+        ("host.luminosity_lsun", "2.91".into()),
+        ("host.xuv_scaling", "\"solar\"".into()),
+    ]);
     let mut rec = HistoryRecorder::default();
-    let s = evolve(&spec, &phys, &Controls::default(), &mut rec).unwrap();
+    let s = evolve(&run.spec, &run.physics, &Controls::default(), &mut rec).unwrap();
     println!("Kepler-36b: {:?} after {} steps", s.stop, s.steps);
     assert!(
         matches!(s.stop, StopReason::EnvelopeStripped { .. }),

@@ -9,6 +9,8 @@
 //! - [`GreyBoundary`]: Eddington grey atmosphere with irradiation, boundary at τ = 2/3;
 //! - [`PowerLawCore`], [`ConstantSun`], [`SimpleEnergyLimited`].
 
+pub mod checks;
+
 use crate::error::PhysicsError;
 use crate::physics::{
     Boundary, BoundaryInput, CoreModel, EscapeInput, EscapeRate, EscapeRegime, HostStar, MassLoss,
@@ -149,7 +151,7 @@ impl OuterBoundary for GreyBoundary {
         let tau = 2.0 / 3.0;
         let r = input.r_cm;
         let t_int4 = input.l_erg_s / (4.0 * PI * SIGMA_SB_CGS * r * r);
-        let t_eq4 = kelvin_api::irradiation::t_eq4_k4(input.f_bol_erg_cm2_s, input.bond_albedo);
+        let t_eq4 = input.irradiation.t_eq4_k4();
         let x = 0.75 * t_int4 * (tau + 2.0 / 3.0);
         let t4 = x + t_eq4;
         if !(t4 > 0.0 && t4.is_finite()) {
@@ -177,7 +179,7 @@ impl OuterBoundary for GreyBoundary {
             r_visible_cm: r,
             p_visible: ln_p.exp(),
             t_visible_k: ln_t.exp(),
-            t_eq_k: kelvin_api::irradiation::t_eq_k(input.f_bol_erg_cm2_s, input.bond_albedo),
+            t_eq_k: input.irradiation.t_eq_k(),
         })
     }
 }

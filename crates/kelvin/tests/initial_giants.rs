@@ -2,11 +2,11 @@
 //! hottest-bound search must find a hot start, so that the planet is as large at 0.3 Gyr as
 //! CR16's.
 #![allow(clippy::unwrap_used, clippy::expect_used, clippy::panic)]
-#![cfg(feature = "cr16")]
 
+use kelvin::engine::*;
 use kelvin_api::constants::{M_EARTH_CGS, M_JUPITER_CGS};
-use kelvin_engine::adapters::Cr16Tables;
-use kelvin_engine::*;
+
+mod common;
 
 /// CR16 Table 1 (the project's transcription in reference/table1_jovian_radii.csv):
 /// radius [R⊕] at `age_gyr`, `a_au`, core `core_mearth`, total mass `mass_mjup`.
@@ -36,18 +36,22 @@ fn table1(age_gyr: f64, a_au: f64, core_mearth: f64, mass_mjup: f64) -> f64 {
 fn coreless_jupiter_at_0p02_au_starts_hot() {
     let m_mearth = M_JUPITER_CGS / M_EARTH_CGS;
     let core_mearth = 0.02;
-    let spec = PlanetSpec {
-        core_kind: CoreKind::IceRock5050,
-        a_au: Some(0.02),
-        flux_fearth: None,
-        mass_loss: false,
-        max_age_yr: 3e8,
-        ..PlanetSpec::with_total_mass(m_mearth, 1.0 - core_mearth / m_mearth)
-    };
-    let tables = Cr16Tables::load().unwrap();
-    let planet = spec.resolve().unwrap();
-    let phys = tables.physics_with(&spec, planet.m_core_g, false).unwrap();
-    let s = evolve(&spec, &phys, &Controls::default(), &mut NullObserver).unwrap();
+    let run = common::printed_run::<String>(&[
+        ("planet.mass_mearth", m_mearth.to_string()),
+        ("planet.f_env", (1.0 - core_mearth / m_mearth).to_string()),
+        ("planet.core", "\"icerock5050\"".into()),
+        ("planet.core_luminosity", "false".into()),
+        ("planet.a_au", "0.02".into()),
+        ("run.mass_loss", "false".into()),
+        ("run.age_gyr", "0.3".into()),
+    ]);
+    let s = evolve(
+        &run.spec,
+        &run.physics,
+        &Controls::default(),
+        &mut NullObserver,
+    )
+    .unwrap();
     assert_eq!(s.stop, StopReason::MaxAge, "{s:?}");
     let r = s.final_row.as_ref().unwrap().radius_rearth;
     let expected = table1(0.3, 0.02, 0.0, 1.0);

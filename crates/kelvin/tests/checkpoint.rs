@@ -1,20 +1,16 @@
-//! Checkpoints and exact restarts with the real CR16 physics.
+//! Checkpoints and exact restarts with the physics `kelvin evolve` runs.
 //!
 //! These tests compare kelvin with itself by design: a run resumed from a checkpoint (after
 //! a round trip through its bytes) must hand its observer the same history rows and profiles,
 //! bit for bit (every f64 compared with `to_bits`), and end with the same summary numbers as
 //! the uninterrupted run. That is the exact-restart property, not a statement about physics.
 #![allow(clippy::unwrap_used, clippy::expect_used, clippy::panic)]
-#![cfg(feature = "cr16")]
 
-use kelvin_engine::adapters::Cr16Tables;
-use kelvin_engine::*;
-use std::sync::OnceLock;
+mod common;
 
-fn tables() -> &'static Cr16Tables {
-    static T: OnceLock<Cr16Tables> = OnceLock::new();
-    T.get_or_init(|| Cr16Tables::load().unwrap())
-}
+use common::default_run;
+use kelvin::engine::*;
+use kelvin::physics::RunSetup;
 
 /// Keeps rows, profiles and the bytes of every checkpoint; asks for a profile every 37
 /// models (a property of the row, so a resumed run asks for the same ones).
@@ -196,11 +192,11 @@ fn assert_same_summary(label: &str, a: &RunSummary, b: &RunSummary) {
 /// uninterrupted run's summary and its checkpoints.
 fn check_exact_restarts(
     label: &str,
-    spec: &PlanetSpec,
+    run: &RunSetup,
     every: usize,
     picks: &[isize],
 ) -> (RunSummary, Vec<Checkpoint>) {
-    let phys = tables().physics_for(spec).unwrap();
+    let (spec, phys) = (&run.spec, run.physics.clone());
     let controls = Controls::default();
     let mut plain = Tap::default();
     let s_plain = evolve(spec, &phys, &controls, &mut plain).unwrap();
@@ -268,15 +264,23 @@ fn check_exact_restarts(
     (s_full, cks)
 }
 
+/// The benchmark planet: 5 M⊕ with a 2 % envelope at 0.1 AU, mass loss on.
+const BENCHMARK: [(&str, &str); 3] = [
+    ("planet.mass_mearth", "5.0"),
+    ("planet.f_env", "0.02"),
+    ("planet.a_au", "0.1"),
+];
+
 /// (a) Default start, constant mass: 8 M⊕ with a 5 % envelope at 0.1 AU to 10 Gyr.
 #[test]
 fn constant_mass_run_resumes_exactly() {
-    let spec = PlanetSpec {
-        mass_loss: false,
-        a_au: Some(0.1),
-        ..PlanetSpec::with_total_mass(8.0, 0.05)
-    };
-    let (s, cks) = check_exact_restarts("8 M⊕, 5 %, no mass loss", &spec, 40, &[0, 2, -2, -1]);
+    let run = default_run(&[
+        ("planet.mass_mearth", "8.0"),
+        ("planet.f_env", "0.05"),
+        ("planet.a_au", "0.1"),
+        ("run.mass_loss", "false"),
+    ]);
+    let (s, cks) = check_exact_restarts("8 M⊕, 5 %, no mass loss", &run, 40, &[0, 2, -2, -1]);
     assert_eq!(s.stop, StopReason::MaxAge);
     assert!(cks.len() >= 5);
 }
@@ -284,9 +288,9 @@ fn constant_mass_run_resumes_exactly() {
 /// (b) Photo-evaporation: 5 M⊕ with a 2 % envelope at 0.1 AU, stripped before 10 Gyr.
 #[test]
 fn mass_losing_run_resumes_exactly() {
-    let spec = PlanetSpec::default();
-    assert!(spec.mass_loss);
-    let (s, cks) = check_exact_restarts("5 M⊕, 2 %, mass loss", &spec, 25, &[0, 3, -2, -1]);
+    let run = default_run(&BENCHMARK);
+    assert!(run.spec.mass_loss);
+    let (s, cks) = check_exact_restarts("5 M⊕, 2 %, mass loss", &run, 25, &[0, 3, -2, -1]);
     assert!(
         matches!(s.stop, StopReason::EnvelopeStripped { .. }),
         "{:?}",
@@ -302,14 +306,13 @@ fn mass_losing_run_resumes_exactly() {
 /// attempt continues it.
 #[test]
 fn resume_in_a_failed_attempt_restarts_exactly() {
-    let spec = PlanetSpec {
-        a_au: None,
-        flux_fearth: Some(0.1),
-        mass_loss: false,
-        max_age_yr: 1e10,
-        ..PlanetSpec::with_total_mass(2.0, 0.0005)
-    };
-    let phys = tables().physics_for(&spec).unwrap();
+    let run = default_run(&[
+        ("planet.mass_mearth", "2.0"),
+        ("planet.f_env", "0.0005"),
+        ("planet.flux_fearth", "0.1"),
+        ("run.mass_loss", "false"),
+    ]);
+    let (spec, phys) = (run.spec.clone(), run.physics.clone());
     let mut full = Tap::default();
     let s_full = evolve_with_checkpoints(&spec, &phys, &Controls::default(), &mut full, 1).unwrap();
     let cks: Vec<Checkpoint> = full
@@ -374,11 +377,10 @@ fn kind(e: &EngineError) -> &CheckpointError {
 /// inputs give typed errors, never a panic.
 #[test]
 fn bad_checkpoints_give_typed_errors() {
-    let spec = PlanetSpec {
-        max_age_yr: 1e7,
-        ..PlanetSpec::default()
-    };
-    let phys = tables().physics_for(&spec).unwrap();
+    let mut keys = BENCHMARK.to_vec();
+    keys.push(("run.age_gyr", "0.01"));
+    let run = default_run(&keys);
+    let (spec, phys) = (run.spec.clone(), run.physics.clone());
     let controls = Controls::default();
     let mut tap = Tap::default();
     evolve_with_checkpoints(&spec, &phys, &controls, &mut tap, 10).unwrap();

@@ -1,13 +1,12 @@
 //! What checkpoints cost: the size and (de)serialisation time of a 200-zone checkpoint, and
-//! the engine time of a Kepler-36c-like track (CR16 §3.2: 9.41 M⊕, 22 %, 0.1283 AU from a
-//! 1.071 M☉, 2.91 L☉ host, photo-evaporation, 10 Gyr) with checkpoints every 50 steps vs none.
+//! the engine time of the Kepler-36c track of `examples/kepler36c.toml` (CR16 §3.2) with checkpoints every 50 steps vs none.
 //! Profiles at model 0 and at every decade of age, as the facade writes them.
 //! Usage: checkpoint_cost [repeats (default 7)]
 #![allow(clippy::unwrap_used, clippy::expect_used, clippy::panic, missing_docs)]
 
-use kelvin_engine::adapters::{Cr16Tables, PlanetHost};
-use kelvin_engine::*;
-use kelvin_planet as kp;
+use kelvin::config::Config;
+use kelvin::engine::*;
+use kelvin::physics::{build_run, SharedTables};
 use std::time::Instant;
 
 #[derive(Default)]
@@ -43,22 +42,11 @@ fn main() {
     let repeats: usize = std::env::args()
         .nth(1)
         .map_or(7, |s| s.parse().expect("repeats"));
-    let spec = PlanetSpec {
-        a_au: Some(0.1283),
-        mass_loss: true,
-        max_age_yr: 1e10,
-        ..PlanetSpec::with_total_mass(9.41, 0.22)
-    };
-    let tables = Cr16Tables::load().unwrap();
-    let mut phys = tables.physics_for(&spec).unwrap();
-    let host = kp::Host::new(kp::HostParams {
-        mass_msun: 1.071,
-        luminosity: kp::LuminosityHistory::Constant { l_bol_lsun: 2.91 },
-        xuv_scaling: kp::XuvScaling::Solar,
-        ..kp::HostParams::default()
-    })
-    .unwrap();
-    phys.host = std::sync::Arc::new(PlanetHost(host));
+    // The Kepler-36c of the README, as `kelvin evolve examples/kepler36c.toml` runs it.
+    let text = include_str!("../../../examples/kepler36c.toml");
+    let cfg = Config::from_toml_str(text, "kepler36c.toml").unwrap();
+    let run = build_run(&cfg, &SharedTables::load(&cfg).unwrap()).unwrap();
+    let (spec, phys) = (run.spec, run.physics);
     let controls = Controls::default();
 
     // Warm-up (builds the pre-mixed EOS tiles) and the checkpoints for the size numbers.

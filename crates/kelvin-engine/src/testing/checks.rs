@@ -1,12 +1,17 @@
-//! Set-ups shared by the stand-in solver tests (`solver_standin.rs`, `mlt.rs`).
-#![allow(clippy::unwrap_used, dead_code)]
+//! Checks of the solver shared by the engine's tests (stand-in physics) and the facade's
+//! (the physics `kelvin evolve` runs): static set-ups, a perturbed model, an evolution
+//! context, and the analytic Jacobian against central differences. Test support: these
+//! assert and unwrap, and are not used by any run.
+#![allow(clippy::unwrap_used, missing_docs)]
 
+use crate::initial::{static_model_at_entropy, Setup, StaticModel};
+use crate::mlt::{u_parameter, Convection, Transport};
+use crate::solver::{assemble_with, Context, Mode, System};
+use crate::{Controls, Model, Physics};
+use kelvin_api::constants::G_CGS;
 use kelvin_api::constants::{AU_CGS, M_EARTH_CGS, YEAR_S};
+use kelvin_api::irradiation::Irradiation;
 use kelvin_api::Composition;
-use kelvin_engine::initial::{static_model_at_entropy, Setup, StaticModel};
-use kelvin_engine::mlt::Transport;
-use kelvin_engine::solver::{assemble_with, Context, Mode};
-use kelvin_engine::*;
 
 /// A static 4.9 M⊕ core + 0.1 M⊕ envelope at 0.1 AU at base entropy `s_kb`.
 pub fn setup_static(
@@ -24,8 +29,10 @@ pub fn setup_static(
         m_core_g: m_core,
         r_core_cm: r_core,
         m_env_g: 0.1 * M_EARTH_CGS,
-        f_bol: phys.host.f_bol_erg_cm2_s(0.0, a).unwrap(),
-        albedo: 0.0,
+        irradiation: Irradiation {
+            f_bol_erg_cm2_s: phys.host.f_bol_erg_cm2_s(0.0, a).unwrap(),
+            bond_albedo: 0.0,
+        },
         r_hill_cm: 1e11,
         r_max_cm: 1e11,
         controls,
@@ -57,8 +64,10 @@ pub fn evolve_context<'a>(
         phys,
         comp,
         age_s: 1e6 * YEAR_S,
-        f_bol: phys.host.f_bol_erg_cm2_s(0.0, 0.1 * AU_CGS).unwrap(),
-        albedo: 0.0,
+        irradiation: Irradiation {
+            f_bol_erg_cm2_s: phys.host.f_bol_erg_cm2_s(0.0, 0.1 * AU_CGS).unwrap(),
+            bond_albedo: 0.0,
+        },
         l_scale: model.l[0].abs(),
         mode: Mode::Evolve {
             dt_s: 1e4 * YEAR_S,
@@ -126,5 +135,61 @@ pub fn fd_check(ctx: &Context<'_>, tr: &Transport, model: &Model, tol: f64) -> u
     }
     let conv = sys.faces.iter().filter(|f| f.convective).count();
     println!("FD Jacobian: worst relative error {worst:.2e}, {conv} convective faces");
+    conv
+}
+
+/// Mixing-length convection with α = 2.
+pub fn mlt() -> Transport {
+    Transport {
+        convection: Convection::Mlt,
+        mlt_alpha: 2.0,
+    }
+}
+
+/// Checks the face U of a system against KWW eq. 7.12 written out, and ∇_ad ≤ ∇ ≤ ∇_rad.
+pub fn check_faces(ctx: &Context<'_>, model: &Model, sys: &System, alpha: f64) {
+    for k in 1..model.n() {
+        let f = &sys.faces[k];
+        if !f.convective {
+            continue;
+        }
+        assert!(
+            f.grad >= f.grad_ad && f.grad <= f.grad_rad,
+            "face {k}: {f:?}"
+        );
+        let (zu, z) = (&sys.zones[k - 1], &sys.zones[k]);
+        let mean = |a: f64, b: f64| (0.5 * (a + b)).exp();
+        let t = mean(model.ln_t[k - 1], model.ln_t[k]);
+        let p = mean(model.ln_p[k - 1], model.ln_p[k]);
+        let rho = mean(zu.ln_rho, z.ln_rho);
+        let kap = mean(zu.ln_kap, z.ln_kap);
+        let cp = mean(zu.cp.ln(), z.cp.ln());
+        let delta = mean((-zu.dlnrho_dlnt).ln(), (-z.dlnrho_dlnt).ln());
+        let m = model.m_face()[k];
+        let g = G_CGS * m / (2.0 * model.ln_r[k]).exp();
+        let u = u_parameter(t, g, cp, kap, rho, p, delta, alpha);
+        let _ = ctx;
+        assert!(
+            (f.u_mlt / u - 1.0).abs() < 1e-10,
+            "face {k}: U {} vs {u}",
+            f.u_mlt
+        );
+    }
+}
+
+/// The Jacobian and face checks with α = 2 (efficient convection) and α = 1e-3 (inefficient:
+/// U ≫ 1 in most faces, which exercises the ∂∇/∂U terms); returns the convective faces of
+/// the first.
+pub fn check_efficient_and_weak(ctx: &Context<'_>, model: &Model, tol: f64) -> usize {
+    let conv = fd_check(ctx, &mlt(), model, tol);
+    let sys = assemble_with(ctx, &mlt(), model, false).unwrap();
+    check_faces(ctx, model, &sys, 2.0);
+    let weak = Transport {
+        mlt_alpha: 1e-3,
+        ..mlt()
+    };
+    fd_check(ctx, &weak, model, tol);
+    let sys = assemble_with(ctx, &weak, model, false).unwrap();
+    check_faces(ctx, model, &sys, 1e-3);
     conv
 }

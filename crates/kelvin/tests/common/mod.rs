@@ -1,0 +1,54 @@
+//! The assembly `kelvin evolve` runs, for the reference tests: a configuration with a
+//! planet's keys set by dotted key (as the flags set them), built into the engine's run by
+//! [`kelvin::physics::build_run`].
+#![allow(clippy::unwrap_used, clippy::expect_used, dead_code)]
+
+use kelvin::config::{set_dotted, Config};
+use kelvin::physics::{build_run, RunSetup, SharedTables};
+use std::sync::OnceLock;
+
+/// CR16's physics as the paper prints it, on which the reference tests' tolerances were
+/// set: no albedo, MESA's κ_v = 4e-3 cm² g⁻¹, the thermal opacity from the tables, the IAU
+/// Sun, CR16 §2.1's core fits and the XUV law scaled with L_bol (docs/validation.md).
+pub const PRINTED: &[(&str, &str)] = &[
+    ("atm.bond_albedo", "0.0"),
+    ("atm.kappa_v_cm2_g", "4.0e-3"),
+    ("atm.thermal_opacity", "\"tables\""),
+    ("host.flux_unit", "\"iau2015\""),
+    ("host.xuv_scaling", "\"bolometric\""),
+    ("planet.core_radius", "\"cr16_fits\""),
+];
+
+/// A TOML value from its literal.
+fn literal(text: &str) -> toml::Value {
+    let t: toml::Table = toml::from_str(&format!("v = {text}")).unwrap();
+    t["v"].clone()
+}
+
+/// The configuration of `base` keys, then `keys`, each a (dotted key, TOML literal).
+pub fn config_with<S: AsRef<str>>(base: &[(&str, &str)], keys: &[(&str, S)]) -> Config {
+    let mut table = toml::Table::new();
+    for (k, v) in base {
+        set_dotted(&mut table, k, literal(v), "test").unwrap();
+    }
+    for (k, v) in keys {
+        set_dotted(&mut table, k, literal(v.as_ref()), "test").unwrap();
+    }
+    Config::from_table(table, "test").unwrap()
+}
+
+/// The tables of the default `[eos]` and `[kap]` sections, parsed once.
+pub fn tables() -> &'static SharedTables {
+    static T: OnceLock<SharedTables> = OnceLock::new();
+    T.get_or_init(|| SharedTables::load(&Config::default()).unwrap())
+}
+
+/// The run of the printed-paper physics with `keys` set.
+pub fn printed_run<S: AsRef<str>>(keys: &[(&str, S)]) -> RunSetup {
+    build_run(&config_with(PRINTED, keys), tables()).unwrap()
+}
+
+/// The run of `kelvin evolve`'s own defaults with `keys` set.
+pub fn default_run<S: AsRef<str>>(keys: &[(&str, S)]) -> RunSetup {
+    build_run(&config_with(&[], keys), tables()).unwrap()
+}
