@@ -41,7 +41,10 @@ pub struct PlanetSpec {
     /// Bolometric flux at the planet [F⊕] (sets the orbit from the host's luminosity at
     /// the start).
     pub flux_fearth: Option<f64>,
-    /// Bond albedo.
+    /// Bond albedo A in [0, 1) (T_eq⁴ = (1 − A) F / (4σ)): the planet's one albedo, paired with
+    /// the host's flux into the boundary's irradiation. CR16 §2.2 take albedos "from Fortney et
+    /// al. (2007)", whose table was not located (docs/physics-params.md §3); `kelvin evolve`'s
+    /// default is the CR16 lineage's 0.1 (§8a).
     pub bond_albedo: f64,
     /// Envelope composition.
     pub composition: Composition,
