@@ -5,6 +5,10 @@ use kelvin_api::constants::{AU_CGS, F_EARTH_CGS, M_EARTH_CGS, R_EARTH_CGS, YEAR_
 use kelvin_api::Composition;
 use serde::{Deserialize, Serialize};
 
+/// Default Bond albedo: the CR16 lineage's one constant for every planet
+/// (docs/physics-params.md §8a), what `kelvin evolve` runs.
+pub const DEFAULT_BOND_ALBEDO: f64 = 0.1;
+
 /// How the initial envelope is set (CR16 §2.1).
 #[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize, Default)]
 #[serde(rename_all = "snake_case")]
@@ -65,7 +69,7 @@ impl Default for PlanetSpec {
             envelope_mass_mearth: None,
             a_au: Some(0.1),
             flux_fearth: None,
-            bond_albedo: 0.0,
+            bond_albedo: DEFAULT_BOND_ALBEDO,
             composition: Composition::cr16(),
             initial: InitialState::Default,
             max_age_yr: 1.0e10,

@@ -12,7 +12,7 @@ use kelvin_api::Composition;
 use kelvin_planet::atm::expint::{e1, e1_e2, e2};
 use kelvin_planet::atm::{
     t_eq_from_flux, t_int_from_luminosity, temperature, AtmError, AtmInput, Guillot10,
-    Guillot10Params,
+    Guillot10Params, ThermalOpacity,
 };
 use std::f64::consts::PI;
 
@@ -28,6 +28,18 @@ const AS_TABLE_5_1: [(f64, f64, f64); 5] = [
     (1.5, 0.100_019_582_4, 0.073_100_786_5),
     (2.0, 0.048_900_510_7, 0.037_534_261_8),
 ];
+
+/// MESA's defaults of the irradiated grey atmosphere, on which these tests' reference values
+/// were computed: κ_v = 4e-3 cm² g⁻¹ (`atm_irradiated_kap_v`), κ_th from the opacity passed in,
+/// and a fine photosphere step (0.02 in ln P) for the analytic comparisons.
+fn mesa_params() -> Guillot10Params {
+    Guillot10Params {
+        kappa_v_cm2_g: 4.0e-3,
+        thermal_opacity: ThermalOpacity::Tables,
+        photosphere_step_ln_p: 0.02,
+        ..Guillot10Params::default()
+    }
+}
 
 #[test]
 fn exponential_integrals_match_abramowitz_stegun_table_5_1() {
@@ -79,7 +91,7 @@ fn mesa_test_vector_through_the_fixed_tau_boundary() {
     let l = 4.0 * PI * SIGMA_SB_CGS * r * r * 900f64.powi(4);
     let atm = Guillot10::new(Guillot10Params {
         tau_boundary: 2.910_112_7,
-        ..Guillot10Params::default()
+        ..mesa_params()
     })
     .unwrap();
     let input = AtmInput {
@@ -244,7 +256,7 @@ fn sub_neptune(l_erg_s: f64) -> AtmInput {
 fn owen_power_law_boundary_pressure() {
     // With κ = 10^−7.32 P^0.68 T^0.45 (Rogers & Seager 2010; Owen's MESA boundary,
     // docs/physics-params.md §2d) the boundary pressure is P = [g τ / (10^−7.32 T^0.45)]^(1/1.68).
-    let atm = Guillot10::new(Guillot10Params::default()).unwrap();
+    let atm = Guillot10::new(mesa_params()).unwrap();
     for input in [sub_neptune(1e25), sub_neptune(1e22)] {
         let bc = atm
             .boundary(
@@ -269,7 +281,7 @@ fn constant_opacity_partials_are_owens_analytic_ones() {
     // κ = const: P_b = g τ_b / κ, so ∂lnP/∂lnR = −2, ∂lnP/∂lnM = +1, ∂lnP/∂lnL = 0 (the
     // partials of Owen's fixed-τ boundary, docs/physics-params.md §2d); T depends on L and R only
     // through T_int⁴ ∝ L R⁻²: ∂lnT/∂lnL = s_int/4, ∂lnT/∂lnR = −s_int/2, ∂lnT/∂lnM = 0.
-    let atm = Guillot10::new(Guillot10Params::default()).unwrap();
+    let atm = Guillot10::new(mesa_params()).unwrap();
     let input = sub_neptune(3e24);
     let bc = atm
         .boundary(&input, &IdealGas { mu: MU }, &ConstKappa(0.01))
@@ -288,7 +300,7 @@ fn constant_opacity_partials_are_owens_analytic_ones() {
 fn boundary_partials_match_finite_differences() {
     let atm = Guillot10::new(Guillot10Params {
         tau_boundary: 2.0,
-        ..Guillot10Params::default()
+        ..mesa_params()
     })
     .unwrap();
     let eos = IdealGas { mu: MU };
@@ -348,7 +360,7 @@ fn net_inward_flux_follows_guillot_eq_49_with_negative_t_int4() {
     // Guillot (2010) Eq. 49 is linear in T_int⁴: T⁴ = ¾ T_int⁴ (⅔ + τ) + T⁴(T_int = 0). With
     // a constant κ the fixed-τ boundary is P_b = g τ_b / κ (column τ = κP/g) and T_b is that
     // T⁴ at γ = κ_v/κ, for either sign of T_int⁴, as long as T⁴ > 0.
-    let atm = Guillot10::new(Guillot10Params::default()).unwrap();
+    let atm = Guillot10::new(mesa_params()).unwrap();
     let eos = IdealGas { mu: MU };
     let kappa = 0.01;
     let tau = 2.0 / 3.0;
@@ -387,7 +399,7 @@ fn boundary_l_partials_are_regular_through_zero_flux() {
     // inward net fluxes, with a P- and T-dependent opacity (Rogers & Seager 2010 power law).
     let atm = Guillot10::new(Guillot10Params {
         tau_boundary: 2.0,
-        ..Guillot10Params::default()
+        ..mesa_params()
     })
     .unwrap();
     let eos = IdealGas { mu: MU };
@@ -421,7 +433,7 @@ fn boundary_l_partials_are_regular_through_zero_flux() {
 
 #[test]
 fn boundary_with_a_guess_reaches_the_same_point() {
-    let atm = Guillot10::new(Guillot10Params::default()).unwrap();
+    let atm = Guillot10::new(mesa_params()).unwrap();
     let eos = IdealGas { mu: MU };
     let kap = PowerLawKappa::rogers_seager10(MU);
     let input = sub_neptune(1e24);
@@ -434,7 +446,7 @@ fn boundary_with_a_guess_reaches_the_same_point() {
 
 #[test]
 fn boundary_rejects_bad_input_and_propagates_opacity_errors() {
-    let atm = Guillot10::new(Guillot10Params::default()).unwrap();
+    let atm = Guillot10::new(mesa_params()).unwrap();
     let eos = IdealGas { mu: MU };
     let kap = ConstKappa(0.01);
     for (what, f) in [
@@ -461,7 +473,7 @@ fn boundary_rejects_bad_input_and_propagates_opacity_errors() {
     assert!(matches!(
         Guillot10::new(Guillot10Params {
             kappa_v_cm2_g: 0.0,
-            ..Guillot10Params::default()
+            ..mesa_params()
         }),
         Err(AtmError::InvalidInput {
             what: "kappa_v_cm2_g",
@@ -471,7 +483,7 @@ fn boundary_rejects_bad_input_and_propagates_opacity_errors() {
     assert!(matches!(
         Guillot10::new(Guillot10Params {
             tau_boundary: f64::NAN,
-            ..Guillot10Params::default()
+            ..mesa_params()
         }),
         Err(AtmError::InvalidInput {
             what: "tau_boundary",
@@ -500,7 +512,7 @@ fn photospheres_match_the_analytic_grey_atmosphere() {
     let atm = Guillot10::new(Guillot10Params {
         tau_boundary: tau_b,
         kappa_v_cm2_g: 4e-3,
-        ..Guillot10Params::default()
+        ..mesa_params()
     })
     .unwrap();
     let mut input = sub_neptune(1e24);
@@ -545,7 +557,7 @@ fn photospheres_match_the_analytic_grey_atmosphere() {
 
 #[test]
 fn photosphere_at_the_boundary_when_tau_b_is_two_thirds() {
-    let atm = Guillot10::new(Guillot10Params::default()).unwrap();
+    let atm = Guillot10::new(mesa_params()).unwrap();
     let eos = IdealGas { mu: MU };
     let kap = PowerLawKappa::rogers_seager10(MU);
     let input = sub_neptune(1e24);
@@ -582,7 +594,7 @@ fn photosphere_not_reached_is_an_error_not_a_nan() {
     // τ = τ_b · 0.68/1.68; for τ_b = 5 that is τ ≈ 2.0 > ⅔, so τ = ⅔ is never reached.
     let atm = Guillot10::new(Guillot10Params {
         tau_boundary: 5.0,
-        ..Guillot10Params::default()
+        ..mesa_params()
     })
     .unwrap();
     let eos = IdealGas { mu: MU };
@@ -600,7 +612,7 @@ fn photosphere_not_reached_is_an_error_not_a_nan() {
 
 #[test]
 fn params_round_trip_through_toml() {
-    let p = Guillot10Params::default();
+    let p = mesa_params();
     let s = toml::to_string(&p).unwrap();
     let q: Guillot10Params = toml::from_str(&s).unwrap();
     assert_eq!(p, q);
@@ -627,7 +639,7 @@ proptest::proptest! {
         t_eq in 150.0f64..2200.0,
         tau_b in 0.3f64..5.0,
     ) {
-        let atm = Guillot10::new(Guillot10Params { tau_boundary: tau_b, ..Guillot10Params::default() }).unwrap();
+        let atm = Guillot10::new(Guillot10Params { tau_boundary: tau_b, ..mesa_params() }).unwrap();
         let eos = IdealGas { mu: MU };
         let kap = PowerLawKappa::rogers_seager10(MU);
         let base = AtmInput {

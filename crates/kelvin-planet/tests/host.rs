@@ -4,12 +4,21 @@
 use approx::assert_relative_eq;
 use kelvin_api::constants::{AU_CGS, GYR_S, L_SUN_CGS, MYR_S};
 use kelvin_planet::host::{
-    Host, HostError, HostParams, LuminosityHistory, Orbit, XuvLaw, XuvScaling,
+    Host, HostError, HostParams, LuminosityHistory, Orbit, SunUnit, XuvLaw, XuvScaling,
 };
+
+/// The default host with the IAU 2015 Sun (L☉ = 3.828e33 erg/s, F⊕ = L☉/4π AU²), the unit
+/// these tests' expected fluxes and orbits are stated in.
+fn iau() -> HostParams {
+    HostParams {
+        sun: SunUnit::Iau2015,
+        ..HostParams::default()
+    }
+}
 
 #[test]
 fn ribas05_at_1_and_4p56_gyr() {
-    let host = Host::sun_like();
+    let host = Host::new(iau()).unwrap();
     // Ribas et al. (2005) normalisation: 29.7 erg cm⁻² s⁻¹ at 1 AU and 1 Gyr.
     assert_relative_eq!(
         host.f_xuv_erg_cm2_s(GYR_S, AU_CGS).unwrap(),
@@ -33,7 +42,7 @@ fn ribas05_saturates_continuously_at_100_myr() {
     // docs/physics-params.md §4 quotes 503.9 erg cm⁻² s⁻¹ for the saturated value; the formula
     // 29.7 × 0.1^−1.23 = 29.7 × 16.982 = 504.4 (the note's 503.9 is an arithmetic slip of
     // 0.1 %), hence the 1.5e-3 tolerance.
-    let host = Host::sun_like();
+    let host = Host::new(iau()).unwrap();
     let t = 100.0 * MYR_S;
     let below = host.f_xuv_erg_cm2_s(t * (1.0 - 1e-9), AU_CGS).unwrap();
     let above = host.f_xuv_erg_cm2_s(t * (1.0 + 1e-9), AU_CGS).unwrap();
@@ -46,7 +55,7 @@ fn ribas05_saturates_continuously_at_100_myr() {
 
 #[test]
 fn xuv_scales_as_inverse_square_distance() {
-    let host = Host::sun_like();
+    let host = Host::new(iau()).unwrap();
     let f1 = host.f_xuv_erg_cm2_s(3.0 * GYR_S, AU_CGS).unwrap();
     let f01 = host.f_xuv_erg_cm2_s(3.0 * GYR_S, 0.1 * AU_CGS).unwrap();
     let f002 = host.f_xuv_erg_cm2_s(3.0 * GYR_S, 0.02 * AU_CGS).unwrap();
@@ -60,7 +69,7 @@ fn cr16_lineage_euv_law() {
     // (docs/physics-params.md §4), no saturation (so t = 0 is out of its domain).
     let host = Host::new(HostParams {
         xuv: XuvLaw::cr16_lineage(),
-        ..HostParams::default()
+        ..iau()
     })
     .unwrap();
     assert_relative_eq!(
@@ -79,7 +88,7 @@ fn cr16_lineage_euv_law() {
 
 #[test]
 fn flux_and_equivalent_orbit() {
-    let host = Host::sun_like();
+    let host = Host::new(iau()).unwrap();
     // 1 AU around L☉ is 1 F⊕; 100 F⊕ is the 0.1 AU orbit; 2500 F⊕ is 0.02 AU (FMB07 orbits).
     let s = host
         .orbit_state(Orbit::SemiMajorAxisAu(1.0), GYR_S)
@@ -102,11 +111,12 @@ fn non_solar_host_scaling() {
         Host::new(HostParams {
             luminosity: LuminosityHistory::Constant { l_bol_lsun: 2.0 },
             xuv_scaling: scaling,
-            ..HostParams::default()
+            ..iau()
         })
         .unwrap()
     };
-    let sun = Host::sun_like()
+    let sun = Host::new(iau())
+        .unwrap()
         .orbit_state(Orbit::FluxFearth(100.0), GYR_S)
         .unwrap();
     let with = mk(XuvScaling::WithBolometric)
@@ -136,7 +146,7 @@ fn power_law_luminosity() {
             age_ref_gyr: 4.56,
             exponent: -0.5,
         },
-        ..HostParams::default()
+        ..iau()
     })
     .unwrap();
     assert_relative_eq!(
@@ -157,7 +167,7 @@ fn power_law_luminosity() {
 
 #[test]
 fn bad_host_input_is_a_typed_error() {
-    let host = Host::sun_like();
+    let host = Host::new(iau()).unwrap();
     for (what, r) in [
         ("a_cm", host.f_xuv_erg_cm2_s(GYR_S, 0.0)),
         ("a_cm", host.f_xuv_erg_cm2_s(GYR_S, -1.0)),
@@ -184,7 +194,7 @@ fn bad_host_input_is_a_typed_error() {
     assert!(matches!(
         Host::new(HostParams {
             mass_msun: 0.0,
-            ..HostParams::default()
+            ..iau()
         }),
         Err(HostError::InvalidInput {
             what: "mass_msun",

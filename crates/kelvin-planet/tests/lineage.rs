@@ -82,7 +82,7 @@ fn ten_fearth_is_0p32_au() {
         assert_relative_eq!(back.flux_fearth, flux, max_relative = 1e-12);
     }
     // The IAU host puts 10 F⊕ at 1/√10 AU (0.316), not 0.32.
-    let iau = Host::sun_like()
+    let iau = iau_host()
         .orbit_state(Orbit::FluxFearth(10.0), 0.0)
         .unwrap();
     assert_relative_eq!(
@@ -90,6 +90,15 @@ fn ten_fearth_is_0p32_au() {
         10f64.powf(-0.5),
         max_relative = 1e-12
     );
+}
+
+/// The host with the IAU 2015 Sun (the library's default is the lineage's 5800 K Sun).
+fn iau_host() -> Host {
+    Host::new(HostParams {
+        sun: SunUnit::Iau2015,
+        ..HostParams::default()
+    })
+    .unwrap()
 }
 
 /// §8a, computed there from the driver's formula T_eq = (F (1 − A)/(4σ))^¼ with A = 0.1:
@@ -108,7 +117,7 @@ fn t_eq_with_albedo_0p1_at_lineage_fluxes() {
         let t = t_eq_from_flux(f, 0.1).unwrap();
         assert!((t - t_eq).abs() < 0.05, "{flux} F_earth: {t} K vs {t_eq} K");
     }
-    let iau = Host::sun_like();
+    let iau = iau_host();
     for (flux, t_eq) in [(0.1, 156.52), (10.0, 494.95), (1000.0, 1565.16)] {
         let f = iau
             .orbit_state(Orbit::FluxFearth(flux), 0.0)

@@ -111,15 +111,6 @@ pub fn core_radius_rearth(cfg: &Config, core_mass_mearth: f64) -> Result<f64, Bu
         .map_err(|e| BuildError::Planet(e.to_string()))
 }
 
-/// RK4 step in ln P of the τ = 2/3 and τ_v = 1 integrations above the boundary
-/// (`kelvin-planet`'s `photosphere_step_ln_p`, default 0.02). These run once per attempted
-/// step and were a third of the run time of a track at 0.02. At 0.1 the RK4 error (∝ h⁴)
-/// of the photospheric radius offset is ~6e-5 relative (checked against 0.02 on the CR16
-/// Table 2 cells); at 0.25 it is ~40× that, a few 1e-6 of R: on 60 population planets
-/// (mass loss on, R_p from τ_v = 1) the 4.5 Gyr radii moved by ≤ 9e-7 and the masses by
-/// ≤ 2e-8 against 0.1, for 8 % less time.
-pub const PHOTOSPHERE_STEP_LN_P: f64 = 0.25;
-
 /// The engine's planet description for a validated configuration.
 pub fn planet_spec(cfg: &Config, comp: Composition) -> kelvin_engine::PlanetSpec {
     use kelvin_engine::InitialState;
@@ -163,7 +154,6 @@ pub fn build_run(cfg: &Config, tables: &SharedTables) -> Result<RunSetup, BuildE
         tau_boundary: cfg.atm.tau_boundary,
         kappa_v_cm2_g: cfg.atm.kappa_v_cm2_g,
         thermal_opacity: cfg.atm.thermal_opacity,
-        photosphere_step_ln_p: PHOTOSPHERE_STEP_LN_P,
         ..kp::Guillot10Params::default()
     })
     .map_err(|e| BuildError::Planet(e.to_string()))?;

@@ -22,8 +22,9 @@
 //! quoted radius) and to the visible photosphere τ_v = κ_v P / g = 1 (CR16 §2.3's R_p,
 //! P_photo, T_photo for the escape model).
 //!
-//! Defaults ([`Guillot10Params::default`]): τ_b = ⅔, κ_v = 4 × 10⁻³ cm² g⁻¹, Bond albedo 0;
-//! see each field for the reasoning.
+//! Defaults ([`Guillot10Params::default`]), what `kelvin evolve` runs: τ_b = ⅔, κ_v = 1/300
+//! cm² g⁻¹ and the Rogers & Seager (2010) thermal opacity of the CR16 lineage; see each field
+//! for the reasoning. The Bond albedo is the planet's (the engine's irradiation input).
 
 pub mod expint;
 pub mod guillot10;
@@ -156,20 +157,22 @@ pub struct Guillot10Params {
     /// with b = 1 this is ⅔, the level at which CR16 quote radii, so the model's outer
     /// radius is then the quoted radius.
     pub tau_boundary: f64,
-    /// Visible (stellar-irradiation) opacity κ_v [cm² g⁻¹], > 0. Default 4 × 10⁻³: the MESA
-    /// default `atm_irradiated_kap_v` (CR16 §2 use "the default MESA input options unless
-    /// otherwise stated"; Owen & Wu's value is not known, docs/physics-params.md §2d).
+    /// Visible (stellar-irradiation) opacity κ_v [cm² g⁻¹], > 0. Default 1/300: the CR16
+    /// lineage's evolve inlist (1/column depth of 300 g cm⁻², docs/physics-params.md §8b).
+    /// MESA's default `atm_irradiated_kap_v` is 4 × 10⁻³ (CR16 §2 use "the default MESA input
+    /// options unless otherwise stated"; Owen & Wu's value is not known, §2d).
     pub kappa_v_cm2_g: f64,
     /// Maximum Newton iterations of the boundary solve (default 60).
     pub max_newton_iterations: u32,
     /// Convergence threshold on the residuals (in ln τ and ln T⁴) of the boundary solve
     /// (default 1e-12).
     pub newton_tolerance: f64,
-    /// RK4 step in ln P of the photosphere integrations (default 0.02; the RK4 error of
-    /// the photospheric radius offset is then < 1e-7 relative in the tests).
+    /// RK4 step in ln P of the τ = 2/3 and τ_v = 1 integrations above the boundary. Default
+    /// [`PHOTOSPHERE_STEP_LN_P`] = 0.25; at 0.02 the RK4 error of the photospheric radius
+    /// offset is < 1e-7 relative in the tests.
     pub photosphere_step_ln_p: f64,
     /// The thermal opacity κ_th of the atmosphere (τ = κ_th P/g and γ = κ_v/κ_th). Default
-    /// the opacity tables passed in ([`ThermalOpacity::Tables`]).
+    /// the Rogers & Seager (2010) fit ([`ThermalOpacity::RogersSeager10`]), as the lineage.
     pub thermal_opacity: ThermalOpacity,
 }
 
@@ -177,15 +180,15 @@ pub struct Guillot10Params {
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Deserialize, Default)]
 #[serde(rename_all = "snake_case")]
 pub enum ThermalOpacity {
-    /// The Rosseland-mean opacity tables passed to the boundary, at (ρ(P, T), T) (default).
-    #[default]
+    /// The Rosseland-mean opacity tables passed to the boundary, at (ρ(P, T), T).
     Tables,
     /// The Rogers & Seager (2010, ApJ 712, 974) power-law fit to the Freedman et al. (2008)
     /// opacities, κ_th = 10^−7.32 P^0.68 T^0.45 cm² g⁻¹ with P in dyn cm⁻² and T in K
     /// (1.29e-2 cm² g⁻¹ at 1 bar and 1000 K), as the fixed-τ boundary of Owen & Wu's MESA
     /// code and of a public MESA driver of the CR16 code lineage use it (docs/physics-params.md
     /// §2d, §8b). With τ = κ_th P/g the boundary pressure is
-    /// P = [g τ / (10^−7.32 T^0.45)]^(1/1.68).
+    /// P = [g τ / (10^−7.32 T^0.45)]^(1/1.68). Default.
+    #[default]
     RogersSeager10,
 }
 
@@ -216,14 +219,22 @@ pub fn kappa_rogers_seager10_cm2_g(p_dyn_cm2: f64, t_k: f64) -> Result<f64, AtmE
         * t.powf(ThermalOpacity::RS10_BETA))
 }
 
+/// Default RK4 step in ln P of the photosphere integrations. These run once per attempted
+/// step and were a third of the run time of a track at 0.02. At 0.1 the RK4 error (∝ h⁴) of
+/// the photospheric radius offset is ~6e-5 relative (checked against 0.02 on the CR16 Table 2
+/// cells); at 0.25 it is ~40× that, a few 1e-6 of R: on 60 population planets (mass loss on,
+/// R_p from τ_v = 1) the 4.5 Gyr radii moved by ≤ 9e-7 and the masses by ≤ 2e-8 against 0.1,
+/// for 8 % less time.
+pub const PHOTOSPHERE_STEP_LN_P: f64 = 0.25;
+
 impl Default for Guillot10Params {
     fn default() -> Self {
         Self {
             tau_boundary: 2.0 / 3.0,
-            kappa_v_cm2_g: 4.0e-3,
+            kappa_v_cm2_g: 1.0 / 300.0,
             max_newton_iterations: 60,
             newton_tolerance: 1e-12,
-            photosphere_step_ln_p: 0.02,
+            photosphere_step_ln_p: PHOTOSPHERE_STEP_LN_P,
             thermal_opacity: ThermalOpacity::Tables,
         }
     }

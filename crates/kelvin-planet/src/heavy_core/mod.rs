@@ -82,8 +82,7 @@ pub enum CoreError {
 pub enum CoreRadiusRelation {
     /// CR16's fits of the Rogers et al. (2011) models (rocky 0.97 M^0.28, ice–rock
     /// 1.27 M^0.27; [`rogers11`]) and FMB07 eqs. 7–8 with ice fraction ½ for the 50/50 core
-    /// ([`fmb07`]) (default).
-    #[default]
+    /// ([`fmb07`]).
     Cr16Fits,
     /// The "Planet model v40" table at P_ext = 10 Pa for the rocky core, as the population
     /// driver of the CR16 code lineage uses it ([`rogers_v40`]; docs/physics-params.md §8d).
@@ -93,7 +92,8 @@ pub enum CoreRadiusRelation {
     /// The lineage's cores as far as they are public: the v40 table (P_ext = 10 Pa) for the
     /// rocky core (continued beyond 0.1–100 M⊕ with CR16's exponent 0.28), CR16's fits for
     /// the others (the lineage's ice–rock table is not public,
-    /// docs/physics-params.md §8d). What `preset = "cr16_lineage"` sets.
+    /// docs/physics-params.md §8d). What `preset = "cr16_lineage"` sets. Default.
+    #[default]
     #[serde(rename = "lineage_v40")]
     LineageV40,
     /// CR16 §2.1's power laws for every kind: rocky 0.97 M^0.28, ice–rock and the 50/50 core

@@ -276,12 +276,13 @@ impl XuvLaw {
 #[serde(rename_all = "snake_case")]
 pub enum XuvScaling {
     /// L_XUV ∝ L_bol: the solar law times L_bol(t)/L☉ (a fixed L_XUV/L_bol ratio, as
-    /// VPLanet's f_sat L_bol form). Identical to `Solar` for a 1 L☉ host. Default.
+    /// VPLanet's f_sat L_bol form). Identical to `Solar` for a 1 L☉ host.
     /// Config name `bolometric`.
-    #[default]
     #[serde(rename = "bolometric", alias = "with_bolometric")]
     WithBolometric,
-    /// The solar law as is, whatever the host's luminosity.
+    /// The solar law as is, whatever the host's luminosity: the Sun-like XUV history CR16
+    /// §2.3 assume. Default.
+    #[default]
     Solar,
 }
 
@@ -295,10 +296,10 @@ pub struct HostParams {
     pub luminosity: LuminosityHistory,
     /// XUV law. Default Ribas et al. (2005) (CR16 §2.3).
     pub xuv: XuvLaw,
-    /// Scaling of the XUV law to a non-solar host. Default with L_bol.
+    /// Scaling of the XUV law to a non-solar host. Default the solar law as is.
     pub xuv_scaling: XuvScaling,
     /// What "L☉" (of the luminosity history) and "F⊕" (of [`Orbit::FluxFearth`]) mean.
-    /// Default the IAU 2015 nominal values ([`SunUnit::Iau2015`]).
+    /// Default the CR16 lineage's 5800 K Sun ([`SunUnit::Sun5800K`]).
     pub sun: SunUnit,
 }
 
@@ -450,7 +451,7 @@ impl Host {
         Ok(Self { params })
     }
 
-    /// The Sun-like default host (CR16).
+    /// The Sun-like default host (CR16; the lineage's 5800 K Sun, [`HostParams::default`]).
     pub fn sun_like() -> Self {
         Self {
             params: HostParams::default(),

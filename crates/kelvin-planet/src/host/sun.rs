@@ -28,10 +28,11 @@ pub const LINEAGE_A_10_FEARTH_AU: f64 = 0.32;
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Deserialize, Default)]
 #[serde(rename_all = "snake_case")]
 pub enum SunUnit {
-    /// IAU 2015 nominal L☉; F⊕ = L☉/(4π AU²) (default).
-    #[default]
+    /// IAU 2015 nominal L☉; F⊕ = L☉/(4π AU²).
     Iau2015,
     /// The lineage's 5800 K Sun: L☉ = 4π R☉² σ 5800⁴, 10 F⊕ at 0.32 AU (see the module doc).
+    /// Default (docs/physics-params.md §8a).
+    #[default]
     #[serde(rename = "sun5800k")]
     Sun5800K,
 }
