@@ -245,6 +245,28 @@ pub fn ideal_mesh(model: &Model, p_b: f64, controls: &Controls) -> MeshFunction 
     MeshFunction::new(q0, controls.mesh_uniform_weight)
 }
 
+/// What a split of a zone needs besides the model: the ideal mesh, the envelope mass it is
+/// measured in, the physics and the boundary values (ln P_b, ln T_b) used for interpolating
+/// the children of zone 0.
+struct Remesher<'a> {
+    mesh: &'a MeshFunction,
+    m_env: f64,
+    phys: &'a Physics,
+    comp: &'a Composition,
+    boundary: (f64, f64),
+    controls: &'a Controls,
+}
+
+/// The children of a split zone, top down.
+struct Children {
+    dm: Vec<f64>,
+    ln_r: Vec<f64>,
+    l: Vec<f64>,
+    ln_p: Vec<f64>,
+    ln_t: Vec<f64>,
+    s: Vec<f64>,
+}
+
 /// Splits and merges zones towards the ideal mesh. Returns the number of zones changed.
 /// `ln_p_b`, `ln_t_b` are the boundary values used for interpolating children of zone 0.
 #[allow(clippy::too_many_arguments)]
@@ -258,182 +280,226 @@ pub fn remesh(
     controls: &Controls,
 ) -> usize {
     let mesh = ideal_mesh(model, ln_p_b.exp(), controls);
-    let n_target = controls.num_zones;
-    let m_env = model.m_env_g();
-    let dy = mesh.y_max() / n_target as f64;
-    let mut changed = 0;
+    let rm = Remesher {
+        mesh: &mesh,
+        m_env: model.m_env_g(),
+        phys,
+        comp,
+        boundary: (ln_p_b, ln_t_b),
+        controls,
+    };
+    let split = rm.split_pass(model, s_prev, ds_prev);
+    split + rm.merge_pass(model, s_prev, ds_prev)
+}
 
-    // Split pass (top down).
-    let mut k = 0;
-    let mut q_top = 0.0;
-    while k < model.n() {
+impl Remesher<'_> {
+    /// Splits every zone more than `remesh_split_ratio` times its ideal mass (top down).
+    fn split_pass(
+        &self,
+        model: &mut Model,
+        s_prev: &mut Vec<f64>,
+        ds_prev: &mut Vec<f64>,
+    ) -> usize {
+        let n_target = self.controls.num_zones;
+        let m_env = self.m_env;
+        let mut changed = 0;
+        let mut k = 0;
+        let mut q_top = 0.0;
+        while k < model.n() {
+            let dm = model.dm[k];
+            let q_bot = (q_top + dm / m_env).min(1.0);
+            let qc = 0.5 * (q_top + q_bot);
+            let ideal = self.mesh.ideal_dq(qc, n_target) * m_env;
+            if dm > self.controls.remesh_split_ratio * ideal && model.n() < 4 * n_target {
+                if let Some(c) = self.split_zone(model, k, q_top, q_bot) {
+                    let pieces = c.dm.len();
+                    // Replace zone k by its children.
+                    model.dm.splice(k..=k, c.dm);
+                    model.ln_r.splice(k..=k, c.ln_r);
+                    model.l.splice(k..=k, c.l);
+                    model.ln_p.splice(k..=k, c.ln_p);
+                    model.ln_t.splice(k..=k, c.ln_t);
+                    s_prev.splice(k..=k, c.s);
+                    // The children inherit their parent's entropy change of the last step.
+                    let ds_parent = ds_prev[k];
+                    ds_prev.splice(k..=k, std::iter::repeat_n(ds_parent, pieces));
+                    changed += 1;
+                    q_top = q_bot;
+                    k += pieces;
+                    continue;
+                }
+            }
+            q_top = q_bot;
+            k += 1;
+        }
+        changed
+    }
+
+    /// The children of zone k (between mass coordinates q_top and q_bot of the envelope),
+    /// faces uniform in the mesh coordinate y, or `None` when a child's mass or state is not
+    /// physical.
+    fn split_zone(&self, model: &Model, k: usize, q_top: f64, q_bot: f64) -> Option<Children> {
+        let (m_env, mesh) = (self.m_env, self.mesh);
         let dm = model.dm[k];
-        let q_bot = (q_top + dm / m_env).min(1.0);
         let qc = 0.5 * (q_top + q_bot);
-        let ideal = mesh.ideal_dq(qc, n_target) * m_env;
-        if dm > controls.remesh_split_ratio * ideal && model.n() < 4 * n_target {
-            let y_top = mesh.y(q_top);
-            let y_bot = mesh.y(q_bot);
-            let pieces = (((y_bot - y_top) / dy).round() as usize).clamp(2, 64);
-            // Child faces uniform in y.
-            let mut qf = Vec::with_capacity(pieces + 1);
-            qf.push(q_top);
-            for j in 1..pieces {
-                let y = y_top + (y_bot - y_top) * j as f64 / pieces as f64;
-                qf.push(mesh.q_of_y(y, *qf.last().unwrap_or(&q_top)));
+        let dy = mesh.y_max() / self.controls.num_zones as f64;
+        let y_top = mesh.y(q_top);
+        let y_bot = mesh.y(q_bot);
+        let pieces = (((y_bot - y_top) / dy).round() as usize).clamp(2, 64);
+        // Child faces uniform in y.
+        let mut qf = Vec::with_capacity(pieces + 1);
+        qf.push(q_top);
+        for j in 1..pieces {
+            let y = y_top + (y_bot - y_top) * j as f64 / pieces as f64;
+            qf.push(mesh.q_of_y(y, *qf.last().unwrap_or(&q_top)));
+        }
+        qf.push(q_bot);
+        let interp = self.interpolation(model, k, (q_top, qc, q_bot));
+        let r_bot = if k + 1 < model.n() {
+            model.ln_r[k + 1].exp()
+        } else {
+            model.r_core_cm
+        };
+        let l_top = model.l[k];
+        let l_bot = if k + 1 < model.n() {
+            model.l[k + 1]
+        } else {
+            model.l[k]
+        };
+        let mut c = Children {
+            dm: Vec::with_capacity(pieces),
+            ln_r: vec![0.0; pieces],
+            l: Vec::with_capacity(pieces),
+            ln_p: Vec::with_capacity(pieces),
+            ln_t: Vec::with_capacity(pieces),
+            s: Vec::with_capacity(pieces),
+        };
+        let mut rho: Vec<f64> = Vec::with_capacity(pieces);
+        let mut acc = 0.0;
+        for j in 0..pieces {
+            let d = if j + 1 == pieces {
+                dm - acc
+            } else {
+                (qf[j + 1] - qf[j]) * m_env
+            };
+            if !(d > 0.0) {
+                return None;
             }
-            qf.push(q_bot);
-            // Neighbour centres for interpolation in ln q (zone 0 uses the boundary).
-            let (q_up, p_up, t_up) = if k == 0 {
-                (0.0, ln_p_b, ln_t_b)
+            acc += d;
+            let w_face = (qf[j] - q_top) / (q_bot - q_top);
+            c.l.push(l_top + w_face * (l_bot - l_top));
+            let (lp, lt) = interp(0.5 * (qf[j] + qf[j + 1]));
+            c.ln_p.push(lp);
+            c.ln_t.push(lt);
+            let z = solver::zone_state(self.phys, self.comp, lp, lt, k + 1).ok()?;
+            c.s.push(z.s);
+            rho.push(z.ln_rho.exp());
+            c.dm.push(d);
+        }
+        // Face radii from the children's densities, integrating the mass equation up from
+        // the parent's bottom face: r_j³ = r_{j+1}³ + 3 dm_j / (4π ρ_j).
+        let mut r3 = r_bot.powi(3);
+        for j in (0..pieces).rev() {
+            r3 += 3.0 * c.dm[j] / (4.0 * std::f64::consts::PI * rho[j]);
+            c.ln_r[j] = r3.cbrt().ln();
+        }
+        Some(c)
+    }
+
+    /// (ln P, ln T) inside zone k at envelope mass coordinate q: P piecewise linear in q
+    /// (hydrostatic: dP/dq ∝ g/4πr², slowly varying) through the neighbour centres and the
+    /// zone's own (zone 0 uses the boundary above it), ln T linear in ln P.
+    fn interpolation(
+        &self,
+        model: &Model,
+        k: usize,
+        (q_top, qc, q_bot): (f64, f64, f64),
+    ) -> impl Fn(f64) -> (f64, f64) {
+        let m_env = self.m_env;
+        let (ln_p_b, ln_t_b) = self.boundary;
+        let (q_up, p_up, t_up) = if k == 0 {
+            (0.0, ln_p_b, ln_t_b)
+        } else {
+            (
+                q_top - 0.5 * model.dm[k - 1] / m_env,
+                model.ln_p[k - 1],
+                model.ln_t[k - 1],
+            )
+        };
+        let (q_dn, p_dn, t_dn) = if k + 1 < model.n() {
+            (
+                q_bot + 0.5 * model.dm[k + 1] / m_env,
+                model.ln_p[k + 1],
+                model.ln_t[k + 1],
+            )
+        } else {
+            (qc, model.ln_p[k], model.ln_t[k])
+        };
+        let (p_c, t_c) = (model.ln_p[k], model.ln_t[k]);
+        move |q: f64| -> (f64, f64) {
+            let (qa, pa, ta, qb, pb, tb) = if q <= qc {
+                (q_up, p_up, t_up, qc, p_c, t_c)
             } else {
-                (
-                    q_top - 0.5 * model.dm[k - 1] / m_env,
-                    model.ln_p[k - 1],
-                    model.ln_t[k - 1],
-                )
+                (qc, p_c, t_c, q_dn, p_dn, t_dn)
             };
-            let (q_dn, p_dn, t_dn) = if k + 1 < model.n() {
-                (
-                    q_bot + 0.5 * model.dm[k + 1] / m_env,
-                    model.ln_p[k + 1],
-                    model.ln_t[k + 1],
-                )
+            let w = if qb > qa {
+                ((q - qa) / (qb - qa)).clamp(0.0, 1.0)
             } else {
-                (qc, model.ln_p[k], model.ln_t[k])
+                0.0
             };
-            let (p_c, t_c) = (model.ln_p[k], model.ln_t[k]);
-            let interp = |q: f64| -> (f64, f64) {
-                // P piecewise linear in q (hydrostatic: dP/dq ∝ g/4πr², slowly varying)
-                // through (q_up, ·), (qc, ·), (q_dn, ·); ln T linear in ln P.
-                let (qa, pa, ta, qb, pb, tb) = if q <= qc {
-                    (q_up, p_up, t_up, qc, p_c, t_c)
-                } else {
-                    (qc, p_c, t_c, q_dn, p_dn, t_dn)
-                };
-                let w = if qb > qa {
-                    ((q - qa) / (qb - qa)).clamp(0.0, 1.0)
-                } else {
-                    0.0
-                };
-                let p = pa.exp() + w * (pb.exp() - pa.exp());
-                let lp = p.ln();
-                let wt = if (pb - pa).abs() > 1e-12 {
-                    (lp - pa) / (pb - pa)
-                } else {
-                    w
-                };
-                (lp, ta + wt * (tb - ta))
-            };
-            let r_top = model.ln_r[k].exp();
-            let r_bot = if k + 1 < model.n() {
-                model.ln_r[k + 1].exp()
+            let p = pa.exp() + w * (pb.exp() - pa.exp());
+            let lp = p.ln();
+            let wt = if (pb - pa).abs() > 1e-12 {
+                (lp - pa) / (pb - pa)
             } else {
-                model.r_core_cm
+                w
             };
-            let l_top = model.l[k];
-            let l_bot = if k + 1 < model.n() {
-                model.l[k + 1]
-            } else {
-                model.l[k]
-            };
-            let mut new_dm = Vec::with_capacity(pieces);
-            let mut new_l = Vec::with_capacity(pieces);
-            let mut new_p = Vec::with_capacity(pieces);
-            let mut new_t = Vec::with_capacity(pieces);
-            let mut new_s = Vec::with_capacity(pieces);
-            let mut new_rho: Vec<f64> = Vec::with_capacity(pieces);
-            let mut ok = true;
-            let mut acc = 0.0;
-            for j in 0..pieces {
-                let d = if j + 1 == pieces {
-                    dm - acc
-                } else {
-                    (qf[j + 1] - qf[j]) * m_env
-                };
-                if !(d > 0.0) {
-                    ok = false;
-                    break;
-                }
-                acc += d;
-                let w_face = (qf[j] - q_top) / (q_bot - q_top);
-                new_l.push(l_top + w_face * (l_bot - l_top));
-                let (lp, lt) = interp(0.5 * (qf[j] + qf[j + 1]));
-                new_p.push(lp);
-                new_t.push(lt);
-                match solver::zone_state(phys, comp, lp, lt, k + 1) {
-                    Ok(z) => {
-                        new_s.push(z.s);
-                        new_rho.push(z.ln_rho.exp());
-                    }
-                    Err(_) => {
-                        ok = false;
-                        break;
-                    }
-                }
-                new_dm.push(d);
-            }
-            if ok {
-                // Face radii from the children's densities, integrating the mass equation
-                // up from the parent's bottom face: r_j³ = r_{j+1}³ + 3 dm_j / (4π ρ_j).
-                let mut r3 = r_bot.powi(3);
-                let mut new_r = vec![0.0; pieces];
-                for j in (0..pieces).rev() {
-                    r3 += 3.0 * new_dm[j] / (4.0 * std::f64::consts::PI * new_rho[j]);
-                    new_r[j] = r3.cbrt().ln();
-                }
-                let _ = r_top;
-                // Replace zone k by its children.
-                model.dm.splice(k..=k, new_dm);
-                model.ln_r.splice(k..=k, new_r);
-                model.l.splice(k..=k, new_l);
-                model.ln_p.splice(k..=k, new_p);
-                model.ln_t.splice(k..=k, new_t);
-                s_prev.splice(k..=k, new_s);
-                // The children inherit their parent's entropy change of the last step.
-                let ds_parent = ds_prev[k];
-                ds_prev.splice(k..=k, std::iter::repeat_n(ds_parent, pieces));
+            (lp, ta + wt * (tb - ta))
+        }
+    }
+
+    /// Merges every zone below `remesh_merge_ratio` times its ideal mass with the one below
+    /// (mass-weighted P, T and entropies), while more than half the target zones remain.
+    fn merge_pass(
+        &self,
+        model: &mut Model,
+        s_prev: &mut Vec<f64>,
+        ds_prev: &mut Vec<f64>,
+    ) -> usize {
+        let n_target = self.controls.num_zones;
+        let m_env = self.m_env;
+        let mut changed = 0;
+        let mut k = 0;
+        let mut q_top = 0.0;
+        while k + 1 < model.n() && model.n() > n_target / 2 {
+            let dm = model.dm[k];
+            let qc = q_top + 0.5 * dm / m_env;
+            let ideal = self.mesh.ideal_dq(qc, n_target) * m_env;
+            if dm < self.controls.remesh_merge_ratio * ideal {
+                let j = k + 1;
+                let (d1, d2) = (model.dm[k], model.dm[j]);
+                let w1 = d1 / (d1 + d2);
+                let w2 = 1.0 - w1;
+                model.dm[k] = d1 + d2;
+                model.ln_p[k] = w1 * model.ln_p[k] + w2 * model.ln_p[j];
+                model.ln_t[k] = w1 * model.ln_t[k] + w2 * model.ln_t[j];
+                s_prev[k] = w1 * s_prev[k] + w2 * s_prev[j];
+                ds_prev[k] = w1 * ds_prev[k] + w2 * ds_prev[j];
+                model.dm.remove(j);
+                model.ln_r.remove(j);
+                model.l.remove(j);
+                model.ln_p.remove(j);
+                model.ln_t.remove(j);
+                s_prev.remove(j);
+                ds_prev.remove(j);
                 changed += 1;
-                q_top = q_bot;
-                k += pieces;
                 continue;
             }
+            q_top += dm / m_env;
+            k += 1;
         }
-        q_top = q_bot;
-        k += 1;
+        changed
     }
-
-    // Merge pass.
-    let mut k = 0;
-    let mut q_top = 0.0;
-    while k + 1 < model.n() && model.n() > n_target / 2 {
-        let dm = model.dm[k];
-        let qc = q_top + 0.5 * dm / m_env;
-        let ideal = mesh.ideal_dq(qc, n_target) * m_env;
-        if dm < controls.remesh_merge_ratio * ideal {
-            let j = k + 1;
-            let (d1, d2) = (model.dm[k], model.dm[j]);
-            let w1 = d1 / (d1 + d2);
-            let w2 = 1.0 - w1;
-            model.dm[k] = d1 + d2;
-            model.ln_p[k] = w1 * model.ln_p[k] + w2 * model.ln_p[j];
-            model.ln_t[k] = w1 * model.ln_t[k] + w2 * model.ln_t[j];
-            s_prev[k] = w1 * s_prev[k] + w2 * s_prev[j];
-            ds_prev[k] = w1 * ds_prev[k] + w2 * ds_prev[j];
-            model.dm.remove(j);
-            model.ln_r.remove(j);
-            model.l.remove(j);
-            model.ln_p.remove(j);
-            model.ln_t.remove(j);
-            s_prev.remove(j);
-            ds_prev.remove(j);
-            changed += 1;
-            continue;
-        }
-        q_top += dm / m_env;
-        k += 1;
-    }
-    changed
 }
 
 #[cfg(test)]
