@@ -7,11 +7,7 @@ mod cmd_eos;
 mod cmd_evolve;
 mod cmd_grid;
 mod cmd_infer;
-mod cmd_massloss;
-mod cmd_population;
-mod cmd_reproduce;
-mod cmd_table1;
-mod cmd_valley;
+mod reproduce;
 
 /// kelvin — evolution of planets with H/He envelopes (Henyey solver; Chen & Rogers 2016).
 #[derive(Parser)]
@@ -36,9 +32,9 @@ enum Command {
     /// Infer an observed planet's envelope fraction today and at birth from full tracks.
     Infer(Box<cmd_infer::InferArgs>),
     /// Reproduce one result of Chen & Rogers (2016): run it, compare, write CSV and figure.
-    Reproduce(cmd_reproduce::ReproduceArgs),
+    Reproduce(reproduce::ReproduceArgs),
     /// The radius valley: one population with photo-evaporation and with core-powered loss.
-    Valley(cmd_valley::ValleyArgs),
+    Valley(reproduce::valley::ValleyArgs),
     /// Print every configuration key with unit, default and meaning.
     Defaults,
 }
@@ -50,8 +46,8 @@ fn main() -> ExitCode {
         Command::Evolve(a) => cmd_evolve::run(&a),
         Command::Grid(a) => cmd_grid::run(&a),
         Command::Infer(a) => cmd_infer::run(&a),
-        Command::Reproduce(a) => cmd_reproduce::run(&a),
-        Command::Valley(a) => cmd_valley::run(&a),
+        Command::Reproduce(a) => reproduce::run(&a),
+        Command::Valley(a) => reproduce::valley::run(&a),
         Command::Defaults => {
             print!("{}", kelvin::config::defaults_toml());
             Ok(())
@@ -155,11 +151,11 @@ fn exit_code(e: &(dyn std::error::Error + 'static)) -> u8 {
             _ => 2,
         };
     }
-    if e.is::<kelvin_experiments::tables::ReproduceError>() {
-        return match e.downcast_ref::<kelvin_experiments::tables::ReproduceError>() {
+    if e.is::<kelvin_experiments::ReproduceError>() {
+        return match e.downcast_ref::<kelvin_experiments::ReproduceError>() {
             Some(
-                kelvin_experiments::tables::ReproduceError::Reference { .. }
-                | kelvin_experiments::tables::ReproduceError::Io { .. },
+                kelvin_experiments::ReproduceError::Reference { .. }
+                | kelvin_experiments::ReproduceError::Io { .. },
             ) => 2,
             _ => 1,
         };

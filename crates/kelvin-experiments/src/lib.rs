@@ -3,56 +3,25 @@
 //! Each runs its planets, compares with the published values and writes a CSV, a summary and a
 //! figure; the CLI's `kelvin reproduce` calls them. The facade itself holds no experiment, so
 //! the CLI and the Python package share one API.
+//!
+//! One module per result, as the paper orders them: [`table1`] (Table 1), [`tables`]
+//! (Tables 2–3), [`table4`] (Table 4 and its fit), [`benchmarks`] and [`kepler36`] (§3.2),
+//! [`hysteresis`] (§4.4), [`figures`] (Figs. 1–3 and 5), [`population`] (§5.5, Figs. 6–8) and
+//! [`valley`] (beyond CR16); over [`common`] (thread pool, generator, configurations, tracks)
+//! and [`report`] (stop counts, CSV cells, files).
 #![deny(missing_docs)]
 
-pub mod fit;
-pub mod massloss;
+pub mod benchmarks;
+pub mod common;
+pub mod figures;
+pub mod hysteresis;
+pub mod kepler36;
 pub mod population;
 pub mod reference;
+pub mod report;
 pub mod table1;
 pub mod table4;
 pub mod tables;
 pub mod valley;
 
-use indicatif::{ProgressBar, ProgressStyle};
-use rayon::prelude::*;
-
-/// Maps `f` over `items` on a pool of `jobs` threads, in input order, with a progress bar
-/// (done / total, ETA) when `progress` is set.
-pub(crate) fn par_map<T: Sync, R: Send>(
-    items: &[T],
-    jobs: usize,
-    progress: bool,
-    f: impl Fn(&T) -> R + Sync + Send,
-) -> Result<Vec<R>, tables::ReproduceError> {
-    let pool = rayon::ThreadPoolBuilder::new()
-        .num_threads(jobs.max(1))
-        .build()
-        .map_err(|e| tables::ReproduceError::Pool(e.to_string()))?;
-    let bar = progress.then(|| {
-        let b = ProgressBar::new(items.len() as u64);
-        b.set_style(
-            ProgressStyle::with_template(
-                "{elapsed_precise} [{bar:30}] {pos}/{len} runs, ETA {eta}",
-            )
-            .unwrap_or_else(|_| ProgressStyle::default_bar()),
-        );
-        b
-    });
-    let out = pool.install(|| {
-        items
-            .par_iter()
-            .map(|x| {
-                let r = f(x);
-                if let Some(b) = &bar {
-                    b.inc(1);
-                }
-                r
-            })
-            .collect()
-    });
-    if let Some(b) = &bar {
-        b.finish_and_clear();
-    }
-    Ok(out)
-}
+pub use common::ReproduceError;

@@ -2,7 +2,7 @@
 //! the binary so that `kelvin reproduce` works from any directory. Each is checked against its
 //! SHA-256 in `reference/SHA256SUMS` when it is used; `--reference FILE` replaces it.
 
-use crate::tables::ReproduceError;
+use crate::common::ReproduceError;
 use sha2::{Digest, Sha256};
 use std::borrow::Cow;
 use std::path::{Path, PathBuf};

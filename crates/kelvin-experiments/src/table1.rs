@@ -24,9 +24,10 @@
 //! Cells the paper left blank (`nan`) are computed and written too; the statistics are over
 //! the cells the paper has a value for.
 
-use super::tables::ReproduceError;
-use super::tables::{percentile, read_numeric_csv};
+use crate::common::{par_map, ReproduceError};
 use crate::reference::ReferenceSource;
+use crate::report::count_labels;
+use crate::tables::{percentile, read_numeric_csv};
 use kelvin::config::{Config, CoreChoice};
 use kelvin::gridrun::Sampler;
 use kelvin::physics::SharedTables;
@@ -326,7 +327,7 @@ pub fn run_tracks(
     progress: bool,
 ) -> Result<Vec<TrackResult>, ReproduceError> {
     let tables = SharedTables::load(base)?;
-    super::par_map(tracks, jobs, progress, |t| {
+    par_map(tracks, jobs, progress, |t| {
         run_track(base, &tables, t, ages_gyr, coreless_core_mearth)
     })
 }
@@ -512,7 +513,7 @@ pub fn summary_text(
         "cells the paper left blank that kelvin computed: {}",
         overall.computed_blank
     );
-    let stops = crate::population::count_labels(tracks.iter().map(|r| r.stop.as_str()));
+    let stops = count_labels(tracks.iter().map(|r| r.stop.as_str()));
     for (k, n) in &stops {
         let _ = writeln!(t, "tracks ending {k}: {n}");
     }

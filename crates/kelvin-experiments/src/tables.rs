@@ -1,50 +1,15 @@
 //! CR16 Tables 2 and 3: radii at 10 Gyr of planets with Earth-like (Table 2) or ice–rock
 //! (Table 3) cores, 1–20 M⊕, f_env 0.01–20 %, at 0.1, 10 and 1000 F⊕, without mass loss.
 
+use crate::common::{par_map, ReproduceError};
 use crate::reference::ReferenceSource;
+use crate::report::count_labels;
 use kelvin::config::{Config, CoreChoice};
 use kelvin::physics::SharedTables;
 use kelvin::run::evolve_in_memory;
 use kelvin_engine::NullObserver;
 use std::fmt::Write as _;
-use std::path::{Path, PathBuf};
-use thiserror::Error;
-
-/// Errors of a table reproduction.
-#[derive(Debug, Error)]
-#[non_exhaustive]
-pub enum ReproduceError {
-    /// The reference file could not be read.
-    #[error("cannot read reference table {path}: {source}")]
-    Io {
-        /// Path.
-        path: PathBuf,
-        /// Cause.
-        source: std::io::Error,
-    },
-    /// The reference file is malformed.
-    #[error("{path}:{line}: {reason}")]
-    Reference {
-        /// Path.
-        path: PathBuf,
-        /// 1-based line.
-        line: usize,
-        /// What is wrong.
-        reason: String,
-    },
-    /// Physics could not be built.
-    #[error(transparent)]
-    Physics(#[from] kelvin::physics::PhysicsError),
-    /// Output could not be written.
-    #[error(transparent)]
-    Output(#[from] kelvin::io::OutputError),
-    /// The figure could not be drawn.
-    #[error(transparent)]
-    Plot(#[from] kelvin_plot::PlotError),
-    /// The thread pool could not be built.
-    #[error("thread pool: {0}")]
-    Pool(String),
-}
+use std::path::Path;
 
 /// One cell of a radius table.
 #[derive(Debug, Clone, Copy, PartialEq)]
@@ -222,7 +187,7 @@ pub fn run_cells(
     progress: bool,
 ) -> Result<Vec<CellResult>, ReproduceError> {
     let tables = SharedTables::load(base)?;
-    let results = super::par_map(cells, jobs, progress, |c| {
+    let results = par_map(cells, jobs, progress, |c| {
         let mut cfg = base.clone();
         cfg.planet.mass_mearth = Some(c.mass_mearth);
         cfg.planet.f_env = Some(c.f_env);
@@ -324,7 +289,7 @@ pub fn write_outputs(
             c.f_env
         );
     }
-    let stops = crate::population::count_labels(results.iter().map(|r| r.stop.as_str()));
+    let stops = count_labels(results.iter().map(|r| r.stop.as_str()));
     for (k, n) in &stops {
         let _ = writeln!(text, "runs ending {k}: {n}");
     }

@@ -5,7 +5,7 @@
 //! Van Eylen et al. (2018, MNRAS 479, 4786: R_gap ∝ P^γ, γ = −0.09 +0.02/−0.04).
 //!
 //! Population: initial masses from the Howard et al. (2010) mass function
-//! ([`crate::population::synth::HOWARD_BINS`], bins of 1–3, 3–10 and 10–30 M⊕ weighted by
+//! ([`crate::population::HOWARD_BINS`], bins of 1–3, 3–10 and 10–30 M⊕ weighted by
 //! their occurrence, log-uniform inside a bin), envelope fractions log-uniform in
 //! 0.01–0.1, orbital periods from the broken power law dN/dlog P ∝ P² below 8 d and flat
 //! from 8 to 100 d (the shape of the Kepler period distribution that Owen & Wu 2017 §4 use),
@@ -16,9 +16,10 @@
 //! a least-squares line log R_gap = c + γ log P. Uncertainties: the standard deviation over
 //! 100 bootstrap resamples of the planets.
 
-use crate::population::synth::HOWARD_BINS;
-use crate::population::{create_dir, planet_config, run_track, write, Fate, Orbit, SplitMix64};
-use crate::tables::ReproduceError;
+use crate::common::sampled::{run_track, Fate};
+use crate::common::{out_dir, par_map, planet_config, Orbit, ReproduceError, SplitMix64};
+use crate::population::HOWARD_BINS;
+use crate::report::write;
 use kelvin::config::{Config, CoreChoice};
 use kelvin::physics::SharedTables;
 use std::fmt::Write as _;
@@ -238,7 +239,7 @@ pub fn run_model(
 ) -> Result<Vec<ValleyMember>, ReproduceError> {
     let planets = draw(spec);
     let ages = [spec.age_gyr];
-    crate::par_map(&planets, jobs, progress, |p| {
+    par_map(&planets, jobs, progress, |p| {
         let cfg = planet_config(
             base,
             p.mass0_mearth,
@@ -310,7 +311,7 @@ pub fn reproduce_valley(
     jobs: usize,
     progress: bool,
 ) -> Result<String, ReproduceError> {
-    create_dir(out)?;
+    out_dir(out)?;
     let mut summary = String::new();
     let _ = writeln!(
         summary,
@@ -338,23 +339,7 @@ pub fn reproduce_valley(
         let t0 = std::time::Instant::now();
         let members = run_model(spec, &cfg, &tables, jobs, progress)?;
         let wall = t0.elapsed().as_secs_f64();
-        let mut csv =
-            String::from("mass0_mearth,f_env0,period_d,fate,stop,radius_rearth,f_env,wall_s\n");
-        for m in &members {
-            let _ = writeln!(
-                csv,
-                "{},{},{},{},{},{},{},{:.3}",
-                m.planet.mass0_mearth,
-                m.planet.f_env0,
-                m.planet.period_d,
-                m.fate.label(),
-                m.stop.replace(',', ";"),
-                m.radius_rearth,
-                m.f_env,
-                m.wall_s
-            );
-        }
-        write(out, &format!("valley_{name}.csv"), &csv)?;
+        write(out, &format!("valley_{name}.csv"), &members_csv(&members))?;
         let failed = members.iter().filter(|m| m.fate == Fate::Failed).count();
         let pts: Vec<(f64, f64)> = members
             .iter()
@@ -362,30 +347,16 @@ pub fn reproduce_valley(
             .map(|m| (m.planet.period_d, m.radius_rearth))
             .collect();
         let v = measure(&pts, spec.seed ^ 0x5eed);
-        let in_fulton =
-            (FULTON17_GAP_REARTH.0..=FULTON17_GAP_REARTH.1).contains(&v.location_rearth.0);
-        let _ = writeln!(
-            summary,
-            "\n[{name}] escape.model = {}: {} planets in {wall:.1} s on {jobs} threads; numerical failures {failed}; {} with a final radius",
-            model.name(),
-            members.len(),
-            pts.len()
-        );
-        let _ = writeln!(
-            summary,
-            "  valley at {:.3} +- {:.3} R_earth ({} the Fulton et al. 2017 range)",
-            v.location_rearth.0,
-            v.location_rearth.1,
-            if in_fulton { "inside" } else { "outside" }
-        );
-        let _ = writeln!(
-            summary,
-            "  slope d log R_gap / d log P = {:.3} +- {:.3} (Van Eylen et al. 2018: -0.09 +0.02/-0.04)",
-            v.slope.0, v.slope.1
-        );
-        for (p, r) in &v.per_bin {
-            let _ = writeln!(summary, "    P ~ {p:.1} d: R_gap = {r:.3} R_earth");
-        }
+        let line = ModelLine {
+            name,
+            model: model.name(),
+            members: members.len(),
+            failed,
+            with_radius: pts.len(),
+            wall,
+            jobs,
+        };
+        model_summary(&mut summary, &line, &v);
         let mut h = kelvin_plot::HistogramSeries::new(name, pts.iter().map(|p| p.1).collect());
         h.color = Some(kelvin_plot::palette_color(i));
         hist_series.push(h);
@@ -399,6 +370,79 @@ pub fn reproduce_valley(
             .with_color(kelvin_plot::palette_color(i)),
         );
     }
+    draw_figures(spec, hist_series, scatter, out)?;
+    write(out, "valley_summary.txt", &summary)?;
+    Ok(summary)
+}
+
+/// `valley_<model>.csv`: every planet, its fate and final radius.
+fn members_csv(members: &[ValleyMember]) -> String {
+    let mut csv =
+        String::from("mass0_mearth,f_env0,period_d,fate,stop,radius_rearth,f_env,wall_s\n");
+    for m in members {
+        let _ = writeln!(
+            csv,
+            "{},{},{},{},{},{},{},{:.3}",
+            m.planet.mass0_mearth,
+            m.planet.f_env0,
+            m.planet.period_d,
+            m.fate.label(),
+            m.stop.replace(',', ";"),
+            m.radius_rearth,
+            m.f_env,
+            m.wall_s
+        );
+    }
+    csv
+}
+
+/// What the summary says of one escape model's run.
+struct ModelLine<'a> {
+    name: &'a str,
+    model: &'a str,
+    members: usize,
+    failed: usize,
+    with_radius: usize,
+    wall: f64,
+    jobs: usize,
+}
+
+/// One escape model's lines of the summary: its run, the valley's location against Fulton
+/// et al. (2017) and its slope against Van Eylen et al. (2018).
+fn model_summary(summary: &mut String, l: &ModelLine, v: &ValleyMeasure) {
+    let (name, wall, jobs, failed) = (l.name, l.wall, l.jobs, l.failed);
+    let in_fulton = (FULTON17_GAP_REARTH.0..=FULTON17_GAP_REARTH.1).contains(&v.location_rearth.0);
+    let _ = writeln!(
+        summary,
+        "\n[{name}] escape.model = {}: {} planets in {wall:.1} s on {jobs} threads; numerical failures {failed}; {} with a final radius",
+        l.model,
+        l.members,
+        l.with_radius
+    );
+    let _ = writeln!(
+        summary,
+        "  valley at {:.3} +- {:.3} R_earth ({} the Fulton et al. 2017 range)",
+        v.location_rearth.0,
+        v.location_rearth.1,
+        if in_fulton { "inside" } else { "outside" }
+    );
+    let _ = writeln!(
+        summary,
+        "  slope d log R_gap / d log P = {:.3} +- {:.3} (Van Eylen et al. 2018: -0.09 +0.02/-0.04)",
+        v.slope.0, v.slope.1
+    );
+    for (p, r) in &v.per_bin {
+        let _ = writeln!(summary, "    P ~ {p:.1} d: R_gap = {r:.3} R_earth");
+    }
+}
+
+/// The radius histogram and the radius–period plane of both models.
+fn draw_figures(
+    spec: &ValleySpec,
+    hist_series: Vec<kelvin_plot::HistogramSeries>,
+    scatter: Vec<kelvin_plot::Series>,
+    out: &Path,
+) -> Result<(), ReproduceError> {
     use kelvin_plot::{AxisSpec, Bins, HistogramFigure, LineFigure, Normalization, Panel, Scale};
     let mut fig = HistogramFigure::new(
         format!(
@@ -423,8 +467,7 @@ pub fn reproduce_valley(
         panel,
     );
     kelvin_plot::plot_lines(&fig, &out.join("valley_radius_period"))?;
-    write(out, "valley_summary.txt", &summary)?;
-    Ok(summary)
+    Ok(())
 }
 
 #[cfg(test)]

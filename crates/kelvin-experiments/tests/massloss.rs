@@ -4,9 +4,9 @@
 
 use kelvin::config::Config;
 use kelvin::physics::SharedTables;
-use kelvin_experiments::massloss::{
-    benchmark_cases, bookkeeping, kepler36_config, run_track, K36C_A_AU,
-};
+use kelvin_experiments::benchmarks::benchmark_cases;
+use kelvin_experiments::common::recorded::{bookkeeping, run_track};
+use kelvin_experiments::kepler36::{kepler36_config, K36C_A_AU};
 
 /// The default configuration for a planet of `mass_mearth` with envelope fraction `f_env` at
 /// `a_au` from the Sun, evolved with mass loss to `age_gyr`.

@@ -4,8 +4,9 @@
 
 use kelvin::config::Config;
 use kelvin::physics::SharedTables;
-use kelvin_experiments::population::synth::{draw_population, run_population, PopulationSpec};
-use kelvin_experiments::population::{flux_for_teq_fearth, SplitMix64, Track};
+use kelvin_experiments::common::sampled::Track;
+use kelvin_experiments::common::{flux_for_teq_fearth, SplitMix64};
+use kelvin_experiments::population::{draw_population, run_population, PopulationSpec};
 
 /// The reference SplitMix64 sequence (Steele, Lea & Flood 2014; Vigna's `splitmix64.c`)
 /// starts, for seed 0, with 0xE220A8397B1DCDAF.

@@ -64,7 +64,7 @@ fn malformed_reference_files_name_the_line() {
     assert!(
         matches!(
             e,
-            kelvin_experiments::tables::ReproduceError::Reference { line: 3, .. }
+            kelvin_experiments::ReproduceError::Reference { line: 3, .. }
         ),
         "{e}"
     );

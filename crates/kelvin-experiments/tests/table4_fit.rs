@@ -7,7 +7,7 @@
 // Parallel arrays (coefficients, errors, names) are indexed by k on purpose.
 #![allow(clippy::needless_range_loop)]
 
-use kelvin_experiments::fit::{
+use kelvin_experiments::table4::fit::{
     compare, comparison_markdown, design_row, fit, parse_table4, predict_radius_checked,
     predict_radius_rearth, read_table4, CoreKindForFit, FitError, FitSample, Table4,
     COEFFICIENT_NAMES, N_PARAMS,

@@ -235,20 +235,17 @@ pub fn read_table4(path: &Path) -> Result<(Table4, Table4), FitError> {
     parse_table4(&text, path)
 }
 
+/// Columns of the Table 4 CSV.
+const HEADER: [&str; 5] = [
+    "coefficient",
+    "rocky",
+    "rocky_err",
+    "icerock",
+    "icerock_err",
+];
+
 /// Parses the text of a Table 4 CSV (format of [`read_table4`]); `source` names it in errors.
 pub fn parse_table4(text: &str, source: &Path) -> Result<(Table4, Table4), FitError> {
-    let perr = |line: usize, reason: String| FitError::Parse {
-        path: source.to_path_buf(),
-        line,
-        reason,
-    };
-    const HEADER: [&str; 5] = [
-        "coefficient",
-        "rocky",
-        "rocky_err",
-        "icerock",
-        "icerock_err",
-    ];
     let mut lines = text
         .lines()
         .enumerate()
@@ -256,146 +253,169 @@ pub fn parse_table4(text: &str, source: &Path) -> Result<(Table4, Table4), FitEr
         .filter(|(_, l)| !l.is_empty());
     let (hline, header) = lines
         .next()
-        .ok_or_else(|| perr(1, "empty file (expected a header)".into()))?;
+        .ok_or_else(|| parse_err(source, 1, "empty file (expected a header)".into()))?;
     let hfields: Vec<&str> = header.split(',').map(str::trim).collect();
     if hfields != HEADER {
-        return Err(perr(
+        return Err(parse_err(
+            source,
             hline,
             format!("header is `{header}`, expected `{}`", HEADER.join(",")),
         ));
     }
-
-    // [rocky, rocky_err, icerock, icerock_err] per coefficient.
-    let mut coef: [Option<[f64; 4]>; N_PARAMS] = [None; N_PARAMS];
-    let mut adj_r2: Option<(f64, f64)> = None;
-    let mut rms: Option<(f64, f64)> = None;
-    let mut core_law: Option<((f64, f64), (f64, f64))> = None;
-
-    let num = |line: usize, row: &str, col: &str, s: &str| -> Result<f64, FitError> {
-        let v: f64 = s.parse().map_err(|_| {
-            perr(
-                line,
-                format!("row `{row}`, column `{col}`: `{s}` is not a number"),
-            )
-        })?;
-        if v.is_finite() {
-            Ok(v)
-        } else {
-            Err(perr(
-                line,
-                format!("row `{row}`, column `{col}`: `{s}` is not finite"),
-            ))
-        }
-    };
-
+    let mut rows = Table4Rows::default();
     for (line, l) in lines {
         let f: Vec<&str> = l.split(',').map(str::trim).collect();
         if f.len() != HEADER.len() {
-            return Err(perr(
+            return Err(parse_err(
+                source,
                 line,
                 format!("{} fields, expected {}", f.len(), HEADER.len()),
             ));
         }
+        rows.read(source, line, &f)?;
+    }
+    rows.finish(source)
+}
+
+fn parse_err(source: &Path, line: usize, reason: String) -> FitError {
+    FitError::Parse {
+        path: source.to_path_buf(),
+        line,
+        reason,
+    }
+}
+
+/// A finite number of a cell.
+fn finite_cell(source: &Path, line: usize, row: &str, col: &str, s: &str) -> Result<f64, FitError> {
+    let v: f64 = s.parse().map_err(|_| {
+        parse_err(
+            source,
+            line,
+            format!("row `{row}`, column `{col}`: `{s}` is not a number"),
+        )
+    })?;
+    if v.is_finite() {
+        Ok(v)
+    } else {
+        Err(parse_err(
+            source,
+            line,
+            format!("row `{row}`, column `{col}`: `{s}` is not finite"),
+        ))
+    }
+}
+
+/// The rows of Table 4 read so far.
+#[derive(Default)]
+struct Table4Rows {
+    /// [rocky, rocky_err, icerock, icerock_err] per coefficient.
+    coef: [Option<[f64; 4]>; N_PARAMS],
+    adj_r2: Option<(f64, f64)>,
+    rms: Option<(f64, f64)>,
+    core_law: Option<((f64, f64), (f64, f64))>,
+}
+
+impl Table4Rows {
+    /// Reads one row (its fields `f`, at `line`).
+    fn read(&mut self, source: &Path, line: usize, f: &[&str]) -> Result<(), FitError> {
+        let num = |row: &str, col: &str, s: &str| finite_cell(source, line, row, col, s);
         let row = f[0];
-        let dup = || perr(line, format!("row `{row}` appears twice"));
+        let dup = || parse_err(source, line, format!("row `{row}` appears twice"));
         if let Some(k) = COEFFICIENT_NAMES.iter().position(|n| *n == row) {
-            if coef[k].is_some() {
+            if self.coef[k].is_some() {
                 return Err(dup());
             }
             let mut v = [0.0; 4];
             for (c, slot) in v.iter_mut().enumerate() {
-                *slot = num(line, row, HEADER[c + 1], f[c + 1])?;
+                *slot = num(row, HEADER[c + 1], f[c + 1])?;
             }
             if v[1] < 0.0 || v[3] < 0.0 {
-                return Err(perr(line, format!("row `{row}`: negative error")));
+                return Err(parse_err(
+                    source,
+                    line,
+                    format!("row `{row}`: negative error"),
+                ));
             }
-            coef[k] = Some(v);
+            self.coef[k] = Some(v);
         } else if row.replace('$', "") == "adjusted R^2" {
-            if adj_r2.is_some() {
+            if self.adj_r2.is_some() {
                 return Err(dup());
             }
-            adj_r2 = Some((
-                num(line, row, "rocky", f[1])?,
-                num(line, row, "icerock", f[3])?,
-            ));
+            self.adj_r2 = Some((num(row, "rocky", f[1])?, num(row, "icerock", f[3])?));
         } else if row == "rms error" {
-            if rms.is_some() {
+            if self.rms.is_some() {
                 return Err(dup());
             }
-            rms = Some((
-                num(line, row, "rocky", f[1])?,
-                num(line, row, "icerock", f[3])?,
-            ));
+            self.rms = Some((num(row, "rocky", f[1])?, num(row, "icerock", f[3])?));
         } else if row == "R_core" {
-            if core_law.is_some() {
+            if self.core_law.is_some() {
                 return Err(dup());
             }
-            let r = parse_core_law(f[1]).ok_or_else(|| {
-                perr(
-                    line,
-                    format!(
-                        "rocky core law `{}` is not `\\approx<a>M_{{\\rm core}}^{{<b>}}`",
-                        f[1]
-                    ),
-                )
-            })?;
-            let i = parse_core_law(f[3]).ok_or_else(|| {
-                perr(
-                    line,
-                    format!(
-                        "icerock core law `{}` is not `\\approx<a>M_{{\\rm core}}^{{<b>}}`",
-                        f[3]
-                    ),
-                )
-            })?;
-            core_law = Some((r, i));
+            let law = |what: &str, s: &str| {
+                parse_core_law(s).ok_or_else(|| {
+                    parse_err(
+                        source,
+                        line,
+                        format!(
+                            "{what} core law `{s}` is not `\\approx<a>M_{{\\rm core}}^{{<b>}}`"
+                        ),
+                    )
+                })
+            };
+            let r = law("rocky", f[1])?;
+            let i = law("icerock", f[3])?;
+            self.core_law = Some((r, i));
         } else {
-            return Err(perr(line, format!("unknown row `{row}`")));
+            return Err(parse_err(source, line, format!("unknown row `{row}`")));
         }
+        Ok(())
     }
 
-    let missing = |row: &str| FitError::MissingRow {
-        path: source.to_path_buf(),
-        row: row.to_string(),
-    };
-    let mut values = [[0.0; N_PARAMS]; 4];
-    for (k, c) in coef.iter().enumerate() {
-        let v = c.ok_or_else(|| missing(COEFFICIENT_NAMES[k]))?;
-        for (col, arr) in values.iter_mut().enumerate() {
-            arr[k] = v[col];
-        }
-    }
-    let adj_r2 = adj_r2.ok_or_else(|| missing("adjusted $R^2"))?;
-    let rms = rms.ok_or_else(|| missing("rms error"))?;
-    let core_law = core_law.ok_or_else(|| missing("R_core"))?;
-    let make =
-        |core, c: [f64; N_PARAMS], e: [f64; N_PARAMS], r2, rms_dex, law: (f64, f64)| Table4 {
-            core,
-            coefficients: Table4Coefficients { values: c },
-            errors: Table4Coefficients { values: e },
-            adjusted_r_squared: r2,
-            rms_dex,
-            core_prefactor_rearth: law.0,
-            core_exponent: law.1,
+    /// The two tables (rocky, ice–rock), or the first missing row.
+    fn finish(self, source: &Path) -> Result<(Table4, Table4), FitError> {
+        let missing = |row: &str| FitError::MissingRow {
+            path: source.to_path_buf(),
+            row: row.to_string(),
         };
-    Ok((
-        make(
-            CoreKindForFit::Rocky,
-            values[0],
-            values[1],
-            adj_r2.0,
-            rms.0,
-            core_law.0,
-        ),
-        make(
-            CoreKindForFit::IceRock,
-            values[2],
-            values[3],
-            adj_r2.1,
-            rms.1,
-            core_law.1,
-        ),
-    ))
+        let mut values = [[0.0; N_PARAMS]; 4];
+        for (k, c) in self.coef.iter().enumerate() {
+            let v = c.ok_or_else(|| missing(COEFFICIENT_NAMES[k]))?;
+            for (col, arr) in values.iter_mut().enumerate() {
+                arr[k] = v[col];
+            }
+        }
+        let adj_r2 = self.adj_r2.ok_or_else(|| missing("adjusted $R^2"))?;
+        let rms = self.rms.ok_or_else(|| missing("rms error"))?;
+        let core_law = self.core_law.ok_or_else(|| missing("R_core"))?;
+        let make =
+            |core, c: [f64; N_PARAMS], e: [f64; N_PARAMS], r2, rms_dex, law: (f64, f64)| Table4 {
+                core,
+                coefficients: Table4Coefficients { values: c },
+                errors: Table4Coefficients { values: e },
+                adjusted_r_squared: r2,
+                rms_dex,
+                core_prefactor_rearth: law.0,
+                core_exponent: law.1,
+            };
+        Ok((
+            make(
+                CoreKindForFit::Rocky,
+                values[0],
+                values[1],
+                adj_r2.0,
+                rms.0,
+                core_law.0,
+            ),
+            make(
+                CoreKindForFit::IceRock,
+                values[2],
+                values[3],
+                adj_r2.1,
+                rms.1,
+                core_law.1,
+            ),
+        ))
+    }
 }
 
 /// Parses `\approx0.97M_{\rm core}^{0.28}` into (0.97, 0.28).

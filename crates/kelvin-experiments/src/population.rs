@@ -5,11 +5,9 @@
 //! weighted by the Howard et al. (2010) mass function (CR16 Fig. 7, peak near 1 %) and the
 //! radius distribution against Petigura et al. (2013) (CR16 Fig. 8).
 
-use super::{
-    create_dir, failures_text, num, planet_config, run_track, stop_counts_text, write, Fate, Orbit,
-    SplitMix64, Track,
-};
-use crate::tables::ReproduceError;
+use crate::common::sampled::{run_track, Fate, State, Track};
+use crate::common::{out_dir, par_map, planet_config, Orbit, ReproduceError, SplitMix64};
+use crate::report::{failures_text, num, stop_counts_text, write};
 use kelvin::config::{Config, CoreChoice};
 use kelvin::physics::SharedTables;
 use std::fmt::Write as _;
@@ -119,7 +117,7 @@ pub struct Member {
 
 impl Member {
     /// Final state, if known.
-    pub fn final_state(&self) -> Option<super::State> {
+    pub fn final_state(&self) -> Option<State> {
         self.track.states.first().copied().flatten()
     }
 }
@@ -167,7 +165,7 @@ pub fn run_population(
     let planets = draw_population(spec);
     let weights = howard_weights(&planets);
     let ages = [spec.age_gyr];
-    let tracks = crate::par_map(&planets, jobs, progress, |p| {
+    let tracks = par_map(&planets, jobs, progress, |p| {
         let cfg = planet_config(
             base,
             p.mass0_mearth,
@@ -313,11 +311,37 @@ pub fn reproduce_population(
     let t0 = std::time::Instant::now();
     let members = run_population(spec, base, &tables, jobs, progress)?;
     let wall_s = t0.elapsed().as_secs_f64();
-    create_dir(out)?;
+    out_dir(out)?;
+    write(out, "population.csv", &csv(&members))?;
+    let (text, orbits) = summary(spec, &members, wall_s, jobs);
+    write(out, "population_summary.txt", &text)?;
+    draw_figures(spec, &members, out)?;
+    Ok(PopulationOutcome {
+        members,
+        orbits,
+        wall_s,
+        summary: text,
+    })
+}
+
+/// The figures of CR16 Figs. 6–8: the 2-D density of final (M_p, f_env) per orbit, the
+/// weighted f_env distribution and the weighted radius distributions.
+fn draw_figures(
+    spec: &PopulationSpec,
+    members: &[Member],
+    out: &Path,
+) -> Result<(), ReproduceError> {
+    draw_kde(spec, members, out)?;
+    draw_fenv(spec, members, out)?;
+    draw_radii(spec, members, out)
+}
+
+/// `population.csv`: every planet, its initial and final state.
+fn csv(members: &[Member]) -> String {
     let mut csv = String::from(
         "orbit_au,index,mass0_mearth,f_env0,core_mass_mearth,fate,stop_reason,stop_age_gyr,mass_mearth,f_env,radius_rearth,howard_weight,steps,wall_s\n",
     );
-    for m in &members {
+    for m in members {
         let s = m.final_state();
         let _ = writeln!(
             csv,
@@ -338,7 +362,16 @@ pub fn reproduce_population(
             m.track.wall_s
         );
     }
-    write(out, "population.csv", &csv)?;
+    csv
+}
+
+/// `population_summary.txt` and the summary of each orbit.
+fn summary(
+    spec: &PopulationSpec,
+    members: &[Member],
+    wall_s: f64,
+    jobs: usize,
+) -> (String, Vec<OrbitSummary>) {
     let mut orbits = Vec::new();
     let mut text = format!(
         "CR16 §5.5-6.1 synthetic population: {} planets per orbit, seed {}, log-uniform M_p {}-{} M_earth and f_env0 {}-{}, {:?} cores, to {} Gyr with mass loss\n",
@@ -408,27 +441,14 @@ pub fn reproduce_population(
         );
         orbits.push(s);
     }
-    write(out, "population_summary.txt", &text)?;
-    draw_figures(spec, &members, out)?;
-    Ok(PopulationOutcome {
-        members,
-        orbits,
-        wall_s,
-        summary: text,
-    })
+    (text, orbits)
 }
 
-fn draw_figures(
-    spec: &PopulationSpec,
-    members: &[Member],
-    out: &Path,
-) -> Result<(), ReproduceError> {
-    use kelvin_plot::{
-        plot_density, plot_histogram, AxisSpec, Bins, DensityFigure, HistogramFigure,
-        HistogramSeries, LineStyle, Normalization, Scale,
-    };
+/// CR16 Fig. 6: final (M_p, f_env) of the planets with envelopes, one density per orbit.
+fn draw_kde(spec: &PopulationSpec, members: &[Member], out: &Path) -> Result<(), ReproduceError> {
+    use kelvin_plot::{plot_density, AxisSpec, DensityFigure};
     for &a in &spec.orbits_au {
-        let kept: Vec<super::State> = members
+        let kept: Vec<State> = members
             .iter()
             .filter(|m| m.planet.orbit_au == a)
             .filter_map(|m| m.final_state())
@@ -455,23 +475,36 @@ fn draw_figures(
         let tag = format!("{a}").replace('.', "p");
         plot_density(&fig, &out.join(format!("population_kde_{tag}au")))?;
     }
-    // Weights normalised over each orbit's evolved planets, so that the series of planets
-    // with envelopes and of bare cores at one orbit add up to 1.
-    let series_for = |a: f64, bare: bool, values: &dyn Fn(&super::State) -> f64| {
-        let evolved = members
-            .iter()
-            .filter(|m| m.planet.orbit_au == a)
-            .filter_map(|m| m.final_state().map(|s| (s, m.howard_weight)));
-        let total: f64 = evolved.clone().map(|x| x.1).sum();
-        let sel: Vec<(f64, f64)> = evolved
-            .filter(|(s, _)| s.bare_core == bare)
-            .map(|(s, w)| (values(&s), w / total.max(f64::MIN_POSITIVE)))
-            .collect();
-        sel
+    Ok(())
+}
+
+/// The (value, weight) of an orbit's planets with envelopes (`bare` false) or bare cores,
+/// weights normalised over the orbit's evolved planets so that the two add up to 1.
+fn weighted(
+    members: &[Member],
+    a: f64,
+    bare: bool,
+    values: &dyn Fn(&State) -> f64,
+) -> Vec<(f64, f64)> {
+    let evolved = members
+        .iter()
+        .filter(|m| m.planet.orbit_au == a)
+        .filter_map(|m| m.final_state().map(|s| (s, m.howard_weight)));
+    let total: f64 = evolved.clone().map(|x| x.1).sum();
+    evolved
+        .filter(|(s, _)| s.bare_core == bare)
+        .map(|(s, w)| (values(&s), w / total.max(f64::MIN_POSITIVE)))
+        .collect()
+}
+
+/// CR16 Fig. 7: final f_env, Howard et al. (2010) mass weights.
+fn draw_fenv(spec: &PopulationSpec, members: &[Member], out: &Path) -> Result<(), ReproduceError> {
+    use kelvin_plot::{
+        plot_histogram, AxisSpec, Bins, HistogramFigure, HistogramSeries, Normalization, Scale,
     };
     let mut fenv_series = Vec::new();
     for (i, &a) in spec.orbits_au.iter().enumerate() {
-        let v = series_for(a, false, &|s| s.f_env);
+        let v = weighted(members, a, false, &|s| s.f_env);
         if v.is_empty() {
             continue;
         }
@@ -498,6 +531,15 @@ fn draw_figures(
         fig.normalization = Normalization::Fraction;
         plot_histogram(&fig, &out.join("population_fenv"))?;
     }
+    Ok(())
+}
+
+/// CR16 Fig. 8: radii (linear and √2 bins), with Petigura et al. (2013).
+fn draw_radii(spec: &PopulationSpec, members: &[Member], out: &Path) -> Result<(), ReproduceError> {
+    use kelvin_plot::{
+        plot_histogram, AxisSpec, Bins, HistogramFigure, HistogramSeries, LineStyle, Normalization,
+        Scale,
+    };
     for (name, scale, bins) in [
         (
             "population_radius_linear",
@@ -521,7 +563,7 @@ fn draw_figures(
         let mut series = Vec::new();
         for (i, &a) in spec.orbits_au.iter().enumerate() {
             for bare in [false, true] {
-                let v = series_for(a, bare, &|s| s.radius_rearth);
+                let v = weighted(members, a, bare, &|s| s.radius_rearth);
                 if v.is_empty() {
                     continue;
                 }

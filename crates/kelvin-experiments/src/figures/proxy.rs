@@ -2,11 +2,9 @@
 //! contours of constant initial and constant final f_env at 300 Myr and 1 Gyr. CR16: at
 //! 1 Gyr, over 5–20 M⊕, the 1 % curve varies by ≤ 0.5 R⊕ and the 15 % curve by ≤ 0.1 R⊕.
 
-use super::{
-    create_dir, failures_text, interp, num, run_points, stop_counts_text, write, GridPoint, Orbit,
-    Track,
-};
-use crate::tables::ReproduceError;
+use crate::common::sampled::Track;
+use crate::common::{interp, out_dir, run_points, GridPoint, Orbit, ReproduceError};
+use crate::report::{failures_text, num, stop_counts_text, write};
 use kelvin::config::{Config, CoreChoice};
 use kelvin::physics::SharedTables;
 use kelvin_plot::{AxisSpec, LineFigure, Marker, MarkerShape, Panel, Series};
@@ -113,6 +111,32 @@ pub fn reproduce_proxy(
     progress: bool,
 ) -> Result<ProxyOutcome, ReproduceError> {
     let tables = SharedTables::load(base)?;
+    let points = grid();
+    let t0 = std::time::Instant::now();
+    let tr = run_points(&points, &AGES_GYR, base, &tables, jobs, progress)?;
+    let wall_s = t0.elapsed().as_secs_f64();
+    let tracks: Vec<(GridPoint, Track)> = points.into_iter().zip(tr).collect();
+    out_dir(out)?;
+    write(out, "proxy.csv", &csv(&tracks))?;
+    let mut contours = Vec::new();
+    for i in 0..AGES_GYR.len() {
+        contours.extend(final_contours(&tracks, i));
+    }
+    write(out, "proxy_contours.csv", &contours_csv(&contours))?;
+    let text = summary(&tracks, &contours, wall_s, jobs);
+    write(out, "proxy_summary.txt", &text)?;
+    if let Some(f) = figure(&tracks, &contours) {
+        kelvin_plot::plot_lines(&f.with_size((900, 1100)), &out.join("proxy"))?;
+    }
+    Ok(ProxyOutcome {
+        tracks,
+        contours,
+        summary: text,
+    })
+}
+
+/// The grid: every initial f_env and mass at [`ORBIT_AU`], rocky cores, to 1 Gyr.
+fn grid() -> Vec<GridPoint> {
     let mut points = Vec::new();
     for &f in &F_ENVS {
         for &m in &MASSES_MEARTH {
@@ -125,15 +149,15 @@ pub fn reproduce_proxy(
             });
         }
     }
-    let t0 = std::time::Instant::now();
-    let tr = run_points(&points, &AGES_GYR, base, &tables, jobs, progress)?;
-    let wall_s = t0.elapsed().as_secs_f64();
-    let tracks: Vec<(GridPoint, Track)> = points.into_iter().zip(tr).collect();
-    create_dir(out)?;
+    points
+}
+
+/// `proxy.csv`: each track's state at 0.3 and 1 Gyr (empty for a bare core).
+fn csv(tracks: &[(GridPoint, Track)]) -> String {
     let mut csv = String::from(
         "mass0_mearth,f_env0,fate,stop_reason,stop_age_gyr,mass_0p3gyr_mearth,f_env_0p3gyr,radius_0p3gyr_rearth,mass_1gyr_mearth,f_env_1gyr,radius_1gyr_rearth\n",
     );
-    for (p, t) in &tracks {
+    for (p, t) in tracks {
         let _ = write!(
             csv,
             "{},{},{},{},{}",
@@ -155,18 +179,27 @@ pub fn reproduce_proxy(
         }
         csv.push('\n');
     }
-    write(out, "proxy.csv", &csv)?;
-    let mut contours = Vec::new();
-    for i in 0..AGES_GYR.len() {
-        contours.extend(final_contours(&tracks, i));
-    }
+    csv
+}
+
+/// `proxy_contours.csv`.
+fn contours_csv(contours: &[Contour]) -> String {
     let mut ccsv = String::from("age_gyr,final_f_env,mass_mearth,radius_rearth\n");
-    for c in &contours {
+    for c in contours {
         for (m, r) in &c.points {
             let _ = writeln!(ccsv, "{},{},{m},{r}", c.age_gyr, c.f_env);
         }
     }
-    write(out, "proxy_contours.csv", &ccsv)?;
+    ccsv
+}
+
+/// `proxy_summary.txt`: stops, failures and the radius spread of each contour (CR16 §5.3).
+fn summary(
+    tracks: &[(GridPoint, Track)],
+    contours: &[Contour],
+    wall_s: f64,
+    jobs: usize,
+) -> String {
     let mut text = format!(
         "CR16 Fig. 3: radius as a proxy of f_env at {ORBIT_AU} AU\n{} tracks in {wall_s:.1} s on {jobs} threads\n",
         tracks.len()
@@ -181,7 +214,7 @@ pub fn reproduce_proxy(
         text,
         "radius spread of constant-final-f_env contours over current masses 5-20 M_earth:"
     );
-    for c in &contours {
+    for c in contours {
         let (d, n) = c.radius_spread(5.0, 20.0);
         let claim = match (c.age_gyr == 1.0, c.f_env) {
             (true, f) if (f - 0.01).abs() < 1e-9 => " (CR16: <= 0.5 R_earth)",
@@ -195,7 +228,12 @@ pub fn reproduce_proxy(
             100.0 * c.f_env
         );
     }
-    write(out, "proxy_summary.txt", &text)?;
+    text
+}
+
+/// Figure: one panel per age, the contours of constant final f_env (lines) and of constant
+/// initial f_env (squares).
+fn figure(tracks: &[(GridPoint, Track)], contours: &[Contour]) -> Option<LineFigure> {
     let mut fig: Option<LineFigure> = None;
     for (i, age) in AGES_GYR.iter().enumerate() {
         let mut series = Vec::new();
@@ -249,12 +287,5 @@ pub fn reproduce_proxy(
             Some(f) => f.with_panel(panel),
         });
     }
-    if let Some(f) = fig {
-        kelvin_plot::plot_lines(&f.with_size((900, 1100)), &out.join("proxy"))?;
-    }
-    Ok(ProxyOutcome {
-        tracks,
-        contours,
-        summary: text,
-    })
+    fig
 }

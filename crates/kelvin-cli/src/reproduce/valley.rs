@@ -1,10 +1,10 @@
-//! `kelvin valley`: the radius valley of one synthetic population evolved with
+//! `kelvin valley` and `kelvin reproduce valley`: the radius valley of one synthetic population evolved with
 //! photo-evaporation and with core-powered mass loss (kelvin_experiments::valley).
 
+use super::common::{jobs_or_cores, print_wall, progress, ReproduceArgs};
 use clap::Args;
 use kelvin::config::Config;
 use kelvin_experiments::valley::{reproduce_valley, ValleySpec};
-use std::io::IsTerminal;
 use std::path::PathBuf;
 
 /// Default number of planets.
@@ -62,22 +62,27 @@ pub fn run(a: &ValleyArgs) -> Result<(), Box<dyn std::error::Error>> {
         .out
         .clone()
         .unwrap_or_else(|| PathBuf::from("runs/valley"));
-    let jobs = a.jobs.unwrap_or_else(|| {
-        std::thread::available_parallelism()
-            .map(|n| n.get())
-            .unwrap_or(1)
-    });
+    let jobs = jobs_or_cores(a.jobs);
     if a.measure_only {
         print!("{}", kelvin_experiments::valley::remeasure(&out, a.seed)?);
         return Ok(());
     }
     let t0 = std::time::Instant::now();
-    let summary = reproduce_valley(&spec, &base, &out, jobs, std::io::stderr().is_terminal())?;
-    print!("{summary}");
-    println!(
-        "total wall time {:.1} s; written to {}",
-        t0.elapsed().as_secs_f64(),
-        out.display()
-    );
+    let summary = reproduce_valley(&spec, &base, &out, jobs, progress())?;
+    print_wall(&summary, t0, &out);
     Ok(())
+}
+
+/// `kelvin reproduce valley`: [`run`] with the defaults, and `--seed`, `--count`,
+/// `--config`, `--out`, `--jobs` of `kelvin reproduce`.
+pub fn run_reproduce(a: &ReproduceArgs) -> Result<(), Box<dyn std::error::Error>> {
+    run(&ValleyArgs {
+        config: a.config.clone(),
+        count: a.count.unwrap_or(DEFAULT_COUNT),
+        seed: a.seed.unwrap_or(DEFAULT_SEED),
+        age_gyr: DEFAULT_AGE_GYR,
+        out: a.out.clone(),
+        jobs: a.jobs,
+        measure_only: false,
+    })
 }
