@@ -7,9 +7,9 @@
 
 use crate::{History, InferError, Observation};
 use kelvin::config::{Config, CoreChoice};
-use kelvin::gridrun::Sampler;
 use kelvin::physics::SharedTables;
-use kelvin::run::evolve_in_memory;
+use kelvin::run::RunError;
+use kelvin::track::evolve_track;
 use rayon::prelude::*;
 use std::collections::BTreeMap;
 use std::sync::atomic::{AtomicBool, AtomicU64, Ordering};
@@ -67,22 +67,25 @@ pub fn run_track(cfg: &Config, tables: &SharedTables, ages_gyr: &[f64]) -> Track
     let core_mass =
         cfg.planet.mass_mearth.unwrap_or(f64::NAN) * (1.0 - cfg.planet.f_env.unwrap_or(f64::NAN));
     let r_core = kelvin::physics::core_radius_rearth(cfg, core_mass).unwrap_or(f64::NAN);
-    let mut s = Sampler::new(ages_gyr.iter().map(|a| a * 1.0e9).collect());
-    let summary = match evolve_in_memory(cfg, tables, &mut s) {
-        Ok(x) => x,
+    let ages_yr: Vec<f64> = ages_gyr.iter().map(|a| a * 1.0e9).collect();
+    let track = match evolve_track(cfg, tables, None) {
+        Ok(t) => t,
+        // A run without a step: its stop reason, as the engine gave it.
+        Err(RunError::NotEvolved { stop }) => return failed(stop.label().to_string()),
         Err(e) => return failed(format!("error: {e}")),
     };
-    if summary.steps == 0 {
-        return failed(summary.stop.label().to_string());
-    }
-    let stripped_at = match summary.stop {
-        kelvin_engine::StopReason::EnvelopeStripped { age_yr } => Some(age_yr),
+    let stripped_at = match track.stop() {
+        kelvin_engine::StopReason::EnvelopeStripped { age_yr } => Some(*age_yr),
         _ => None,
     };
-    let mut out = failed(summary.stop.label().to_string());
-    for (i, &a) in ages_gyr.iter().enumerate() {
-        if let Some(v) = s.values_at(i) {
-            let get = |k: &str| v.iter().find(|(n, _)| n == k).map_or(f64::NAN, |(_, x)| *x);
+    let mut out = failed(track.stop().label().to_string());
+    for (i, (&a, v)) in ages_gyr.iter().zip(track.at(&ages_yr)).enumerate() {
+        if let Some(v) = v {
+            let get = |k: &str| {
+                v.iter()
+                    .find(|(n, _)| *n == k)
+                    .map_or(f64::NAN, |(_, x)| *x)
+            };
             out.radius_rearth[i] = get("radius_rearth");
             out.f_env[i] = get("f_env");
         } else if stripped_at.is_some_and(|t| a * 1.0e9 >= t) {
