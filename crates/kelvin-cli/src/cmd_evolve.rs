@@ -133,7 +133,7 @@ pub fn run(a: &EvolveArgs) -> Result<(), Box<dyn std::error::Error>> {
         let bar = progress_bar(a);
         // The run's final age is known only once its configuration is read: the bar shows
         // the age on a log scale up to 10 Gyr.
-        let update = |row: &kelvin_engine::HistoryRow| show_progress(&bar, row, 1.0e10);
+        let update = |row: &kelvin::engine::HistoryRow| show_progress(&bar, row, 1.0e10);
         let (cfg, out) = resume_to_dir(dir, a.overwrite, Some(&update))?;
         if let Some(b) = &bar {
             b.finish_and_clear();
@@ -144,7 +144,7 @@ pub fn run(a: &EvolveArgs) -> Result<(), Box<dyn std::error::Error>> {
     let tables = SharedTables::load(&cfg)?;
     let bar = progress_bar(a);
     let age_max = cfg.run.age_gyr * 1.0e9;
-    let update = |row: &kelvin_engine::HistoryRow| show_progress(&bar, row, age_max);
+    let update = |row: &kelvin::engine::HistoryRow| show_progress(&bar, row, age_max);
     let out = evolve_to_dir(&cfg, &tables, Some(&update))?;
     if let Some(b) = &bar {
         b.finish_and_clear();
@@ -166,7 +166,7 @@ fn progress_bar(a: &EvolveArgs) -> Option<ProgressBar> {
 }
 
 /// Moves the bar to `row`'s age on a log scale from 10⁵ yr to `age_max` [yr].
-fn show_progress(bar: &Option<ProgressBar>, row: &kelvin_engine::HistoryRow, age_max: f64) {
+fn show_progress(bar: &Option<ProgressBar>, row: &kelvin::engine::HistoryRow, age_max: f64) {
     if let Some(b) = bar {
         let frac = if row.star_age > 0.0 {
             (row.star_age.ln() - 1.0e5f64.ln()) / (age_max.ln() - 1.0e5f64.ln())
@@ -202,7 +202,7 @@ fn report(cfg: &Config, out: &RunOutput) -> Result<(), Box<dyn std::error::Error
         out.profiles,
         if cfg.run.checkpoint_every_steps > 0 { ", checkpoint.bin" } else { "" }
     );
-    if let kelvin_engine::StopReason::NumericalFailure { .. } = s.stop {
+    if let kelvin::engine::StopReason::NumericalFailure { .. } = s.stop {
         return Err(crate::NumericalFailure(format!(
             "the run ended in a numerical failure (the track up to then is in {}); \
              try smaller [controls] time-step targets",

@@ -139,8 +139,8 @@ fn exit_code(e: &(dyn std::error::Error + 'static)) -> u8 {
             R::Build(_) => 2,
             R::NotEvolved { .. } => EXIT_NOTHING_PRODUCED,
             R::RunDir(_) => 4,
-            R::Engine(kelvin_engine::EngineError::Input(_)) => 2,
-            R::Engine(kelvin_engine::EngineError::InitialModel { .. }) => EXIT_NOTHING_PRODUCED,
+            R::Engine(kelvin::engine::EngineError::Input(_)) => 2,
+            R::Engine(kelvin::engine::EngineError::InitialModel { .. }) => EXIT_NOTHING_PRODUCED,
             _ => 1,
         };
     }

@@ -4,9 +4,9 @@
 use crate::common::recorded::{bookkeeping, run_track, Track, TrackPoint};
 use crate::common::{out_dir, par_map, planet_cfg, ReproduceError};
 use crate::report::{figure, pct, stop_counts_line, stop_details, track_csv, write, Outcome};
+use kelvin::api::constants::{M_EARTH_CGS, R_EARTH_CGS};
 use kelvin::config::Config;
 use kelvin::physics::SharedTables;
-use kelvin_api::constants::{M_EARTH_CGS, R_EARTH_CGS};
 use kelvin_plot::{
     AxisSpec, LegendPosition, LineFigure, LineStyle, MarkerShape, Panel, Rgb, Series,
 };

@@ -28,11 +28,11 @@ use crate::common::{par_map, ReproduceError};
 use crate::reference::ReferenceSource;
 use crate::report::count_labels;
 use crate::tables::{percentile, read_numeric_csv};
+use kelvin::api::constants::{M_EARTH_CGS, M_JUPITER_CGS};
 use kelvin::config::{Config, CoreChoice};
 use kelvin::gridrun::Sampler;
 use kelvin::physics::SharedTables;
 use kelvin::run::evolve_in_memory;
-use kelvin_api::constants::{M_EARTH_CGS, M_JUPITER_CGS};
 use std::fmt::Write as _;
 use std::path::{Path, PathBuf};
 
@@ -43,7 +43,7 @@ pub const CORELESS_CORE_MEARTH: f64 = 0.02;
 /// The header of the reference CSV.
 pub const TABLE1_HEADER: &str = "age_gyr,a_au,core_mass_mearth,mass_mjup,radius_rearth";
 
-/// One Jupiter mass in Earth masses (ratio of the GM values of `kelvin_api::constants`).
+/// One Jupiter mass in Earth masses (ratio of the GM values of `kelvin::api::constants`).
 pub fn mjup_in_mearth() -> f64 {
     M_JUPITER_CGS / M_EARTH_CGS
 }
@@ -291,7 +291,7 @@ pub fn run_track(
         wall_s += t0.elapsed().as_secs_f64();
         let done = match r {
             Ok(s) => {
-                let reached = matches!(s.stop, kelvin_engine::StopReason::MaxAge);
+                let reached = matches!(s.stop, kelvin::engine::StopReason::MaxAge);
                 // Keep the first run that reaches the last age, or the last attempt.
                 if reached || k + 1 == ladder.len() || out.steps == 0 {
                     out.radii_rearth = (0..ages_gyr.len()).map(|i| radius_at(&smp, i)).collect();

@@ -5,9 +5,9 @@ use crate::common::{par_map, ReproduceError};
 use crate::reference::ReferenceSource;
 use crate::report::count_labels;
 use kelvin::config::{Config, CoreChoice};
+use kelvin::engine::NullObserver;
 use kelvin::physics::SharedTables;
 use kelvin::run::evolve_in_memory;
-use kelvin_engine::NullObserver;
 use std::fmt::Write as _;
 use std::path::Path;
 
@@ -199,10 +199,10 @@ pub fn run_cells(
         let s_floor = cfg
             .controls
             .initial_s_min_kb
-            .min(kelvin_engine::cr16_s_max_kb(c.mass_mearth) - 0.5);
+            .min(kelvin::engine::cr16_s_max_kb(c.mass_mearth) - 0.5);
         let r = match evolve_in_memory(&cfg, &tables, &mut NullObserver) {
             Ok(s) => {
-                let reached = matches!(s.stop, kelvin_engine::StopReason::MaxAge);
+                let reached = matches!(s.stop, kelvin::engine::StopReason::MaxAge);
                 let radius = s
                     .final_row
                     .as_ref()

@@ -75,7 +75,7 @@ pub fn run_track(cfg: &Config, tables: &SharedTables, ages_gyr: &[f64]) -> Track
         Err(e) => return failed(format!("error: {e}")),
     };
     let stripped_at = match track.stop() {
-        kelvin_engine::StopReason::EnvelopeStripped { age_yr } => Some(*age_yr),
+        kelvin::engine::StopReason::EnvelopeStripped { age_yr } => Some(*age_yr),
         _ => None,
     };
     let mut out = failed(track.stop().label().to_string());

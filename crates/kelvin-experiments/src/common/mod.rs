@@ -90,7 +90,7 @@ pub(crate) fn par_map<T: Sync, R: Send>(
 }
 
 /// The workspace's one generator (initial conditions of populations and the valley).
-pub use kelvin_api::math::rng::SplitMix64;
+pub use kelvin::api::math::rng::SplitMix64;
 
 /// Creates the output folder `out` (and its parents).
 pub(crate) fn out_dir(out: &Path) -> Result<(), ReproduceError> {
@@ -163,7 +163,7 @@ pub enum Orbit {
 /// temperature `t_eq_k`: T_eq⁴ = F/(4σ) (Guillot 2010 with A = 0, as `atm.bond_albedo`
 /// defaults to).
 pub fn flux_for_teq_fearth(t_eq_k: f64) -> f64 {
-    use kelvin_api::constants::{F_EARTH_CGS, SIGMA_SB_CGS};
+    use kelvin::api::constants::{F_EARTH_CGS, SIGMA_SB_CGS};
     4.0 * SIGMA_SB_CGS * t_eq_k.powi(4) / F_EARTH_CGS
 }
 

@@ -3,11 +3,11 @@
 //! bookkeeping: initial − final mass against the engine's ledger ∫Ṁ dt and against the
 //! history's Ṁ column.
 
+use kelvin::api::constants::{M_EARTH_CGS, R_EARTH_CGS, YEAR_S};
 use kelvin::config::Config;
+use kelvin::engine::{HistoryRow, Observer, Profile};
 use kelvin::physics::SharedTables;
 use kelvin::run::evolve_in_memory;
-use kelvin_api::constants::{M_EARTH_CGS, R_EARTH_CGS, YEAR_S};
-use kelvin_engine::{HistoryRow, Observer, Profile};
 
 /// One accepted model of a track (the history columns these experiments use).
 #[derive(Debug, Clone, PartialEq)]

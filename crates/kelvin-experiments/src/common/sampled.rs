@@ -3,10 +3,10 @@
 //! its bare core at the later ages, and how the run ended ([`Fate`]).
 
 use kelvin::config::Config;
+use kelvin::engine::{StopReason, UnboundReason};
 use kelvin::gridrun::Sampler;
 use kelvin::physics::SharedTables;
 use kelvin::run::evolve_in_memory;
-use kelvin_engine::{StopReason, UnboundReason};
 
 /// The state of a planet at one sampled age.
 #[derive(Debug, Clone, Copy, PartialEq)]

@@ -119,7 +119,7 @@ fn csv(rows: &[Row]) -> String {
     for (c, t, p, tr) in rows {
         let s = tr.states[0];
         let rho = s.map(|s| {
-            use kelvin_api::constants::{M_EARTH_CGS, R_EARTH_CGS};
+            use kelvin::api::constants::{M_EARTH_CGS, R_EARTH_CGS};
             s.mass_mearth * M_EARTH_CGS
                 / (4.0 / 3.0 * std::f64::consts::PI * (s.radius_rearth * R_EARTH_CGS).powi(3))
         });

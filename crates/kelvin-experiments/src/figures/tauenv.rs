@@ -5,9 +5,9 @@
 use crate::common::sampled::Track;
 use crate::common::{core_name, out_dir, run_points, GridPoint, Orbit, ReproduceError};
 use crate::report::{failures_text, num, stop_counts_text, write};
+use kelvin::api::constants::{M_EARTH_CGS, YEAR_S};
 use kelvin::config::{Config, CoreChoice};
 use kelvin::physics::SharedTables;
-use kelvin_api::constants::{M_EARTH_CGS, YEAR_S};
 use kelvin_plot::{AxisSpec, CurveFamily, LegendPosition, Marker, MarkerShape, Series};
 use std::fmt::Write as _;
 use std::path::Path;
