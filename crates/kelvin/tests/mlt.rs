@@ -7,7 +7,7 @@ mod common;
 
 use kelvin::api::irradiation::Irradiation;
 use kelvin::engine::mlt::Convection;
-use kelvin::engine::solver::{Context, Mode};
+use kelvin::engine::solver::{Context, Mode, PlanetPhysics};
 use kelvin::engine::testing::checks::{check_efficient_and_weak, setup_static};
 use kelvin::engine::*;
 use kelvin::physics::RunSetup;
@@ -37,16 +37,18 @@ fn analytic_jacobian_matches_finite_differences_with_mlt_and_scvh() {
     let sm = setup_static(&phys, &comp, &c, 8.0);
     let model = sm.model.clone();
     let ctx = Context {
-        phys: &phys,
-        comp: &comp,
-        age_s: 0.0,
-        irradiation: Irradiation {
-            f_bol_erg_cm2_s: phys
-                .host
-                .f_bol_erg_cm2_s(0.0, 0.1 * kelvin::constants::AU_CGS)
-                .unwrap(),
-            bond_albedo: 0.0,
+        planet: PlanetPhysics {
+            phys: &phys,
+            comp: &comp,
+            irradiation: Irradiation {
+                f_bol_erg_cm2_s: phys
+                    .host
+                    .f_bol_erg_cm2_s(0.0, 0.1 * kelvin::constants::AU_CGS)
+                    .unwrap(),
+                bond_albedo: 0.0,
+            },
         },
+        age_s: 0.0,
         l_scale: model.l[0].abs(),
         mode: Mode::StaticEntropy(8.0 * kelvin::engine::solver::S_UNIT),
         boundary_guess: None,

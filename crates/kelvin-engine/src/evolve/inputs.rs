@@ -8,6 +8,7 @@ use crate::error::{EngineError, PhysicsError};
 use crate::initial::{self, Setup};
 use crate::physics::Physics;
 use crate::planet::{cr16_s_max_kb, PlanetSpec};
+use crate::solver::PlanetPhysics;
 use kelvin_api::constants::{M_EARTH_CGS, R_EARTH_CGS};
 use kelvin_api::irradiation::Irradiation;
 
@@ -144,12 +145,14 @@ impl<'a> Prepared<'a> {
     pub(super) fn setup(&self) -> Setup<'_> {
         Setup {
             r_max_cm: self.r_max_cm,
-            phys: self.run.phys,
-            comp: &self.comp,
+            planet: PlanetPhysics {
+                phys: self.run.phys,
+                comp: &self.comp,
+                irradiation: self.irradiation0(),
+            },
             m_core_g: self.m_core_g,
             r_core_cm: self.r_core,
             m_env_g: self.m_env_g,
-            irradiation: self.irradiation0(),
             r_hill_cm: self.run.orbit.r_hill_cm,
             controls: self.run.controls,
             domain_log: Some(&self.domain_log),

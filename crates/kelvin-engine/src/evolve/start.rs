@@ -149,7 +149,7 @@ fn build_initial(
                                 set,
                                 s_lo,
                                 s_law,
-                                1e-3 * set.irradiation.f_bol_erg_cm2_s,
+                                1e-3 * set.planet.irradiation.f_bol_erg_cm2_s,
                             ),
                             Err(e) => Err(e),
                         }
@@ -160,7 +160,7 @@ fn build_initial(
                         set,
                         s_lo,
                         s_law,
-                        1e-3 * set.irradiation.f_bol_erg_cm2_s,
+                        1e-3 * set.planet.irradiation.f_bol_erg_cm2_s,
                     ),
                     Err(e) => Err(e),
                 }
@@ -198,7 +198,8 @@ fn build_initial(
 /// from the core and heats up. A failure of the core model counts as 0 (then only L_int ≥ 0
 /// is asked of a start).
 fn l_core_at_start(set: &Setup<'_>) -> f64 {
-    set.phys
+    set.planet
+        .phys
         .core
         .l_radio_erg_s(set.m_core_g, 0.0)
         .ok()

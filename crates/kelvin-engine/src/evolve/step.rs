@@ -10,7 +10,7 @@ use crate::error::PhysicsError;
 use crate::model::Model;
 use crate::physics::EscapeRate;
 use crate::remesh;
-use crate::solver::{self, Context, Mode, NewtonFailure, NewtonSettings, System};
+use crate::solver::{self, Context, Mode, NewtonFailure, NewtonSettings, PlanetPhysics, System};
 use kelvin_api::constants::SIGMA_SB_CGS;
 use kelvin_api::irradiation::Irradiation;
 use std::f64::consts::PI;
@@ -189,13 +189,15 @@ pub(super) fn attempt_step(
         .max(l_radio.abs())
         .max(1e15);
     let ctx = Context {
-        phys,
-        comp,
-        age_s: trial.age_s,
-        irradiation: Irradiation {
-            f_bol_erg_cm2_s: fb,
-            bond_albedo: run.spec.bond_albedo,
+        planet: PlanetPhysics {
+            phys,
+            comp,
+            irradiation: Irradiation {
+                f_bol_erg_cm2_s: fb,
+                bond_albedo: run.spec.bond_albedo,
+            },
         },
+        age_s: trial.age_s,
         l_scale,
         mode: Mode::Evolve {
             dt_s: dt_eff,

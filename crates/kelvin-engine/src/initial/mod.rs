@@ -17,7 +17,7 @@ use crate::controls::Controls;
 use crate::error::{EngineError, PhysicsError};
 use crate::model::{MeshFunction, Model};
 use crate::physics::Physics;
-use crate::solver::{self, Context, Mode, NewtonSettings, System, S_UNIT};
+use crate::solver::{self, Context, Mode, NewtonSettings, PlanetPhysics, System, S_UNIT};
 use kelvin_api::constants::G_CGS;
 use kelvin_api::irradiation::Irradiation;
 use kelvin_api::Composition;
@@ -45,18 +45,14 @@ use static_model::*;
 /// The fixed data of an initial-model construction.
 #[derive(Clone, Copy)]
 pub struct Setup<'a> {
-    /// Physics.
-    pub phys: &'a Physics,
-    /// Composition.
-    pub comp: &'a Composition,
+    /// The planet: physics, composition and irradiation (the solver's [`PlanetPhysics`]).
+    pub planet: PlanetPhysics<'a>,
     /// Core mass [g].
     pub m_core_g: f64,
     /// Core radius [cm].
     pub r_core_cm: f64,
     /// Envelope mass [g].
     pub m_env_g: f64,
-    /// Bolometric flux at the planet and Bond albedo.
-    pub irradiation: Irradiation,
     /// Hill radius [cm].
     pub r_hill_cm: f64,
     /// Largest radius of an acceptable bound static model [cm] (see
@@ -72,11 +68,25 @@ pub struct Setup<'a> {
 }
 
 impl Setup<'_> {
-    /// This planet's irradiation at another bolometric flux (the flux continuation).
-    fn at_flux(&self, f_bol_erg_cm2_s: f64) -> Irradiation {
-        Irradiation {
-            f_bol_erg_cm2_s,
-            ..self.irradiation
+    /// This planet at another bolometric flux (the flux continuation).
+    fn at_flux(&self, f_bol_erg_cm2_s: f64) -> PlanetPhysics<'_> {
+        PlanetPhysics {
+            irradiation: Irradiation {
+                f_bol_erg_cm2_s,
+                ..self.planet.irradiation
+            },
+            ..self.planet
+        }
+    }
+
+    /// The solver's context of a static solve of this planet at age 0.
+    fn static_context(&self, l_scale: f64, mode: Mode<'static>) -> Context<'_> {
+        Context {
+            planet: self.planet,
+            age_s: 0.0,
+            l_scale,
+            mode,
+            boundary_guess: None,
         }
     }
 }

@@ -66,7 +66,7 @@ pub(super) fn find_radius(
                              F_bol = {:.4e} erg/cm2/s: {e}",
                             s_c / S_UNIT,
                             ln_r.exp(),
-                            set.irradiation.f_bol_erg_cm2_s
+                            set.planet.irradiation.f_bol_erg_cm2_s
                         ));
                     }
                 }

@@ -28,7 +28,7 @@ pub(super) fn with_tiny_core_cap<'a>(set: &Setup<'a>) -> Setup<'a> {
         return *set;
     }
     // T_eq⁴ = (1 − A) F / (4σ); R_Bondi = G M_p μ m_u / (2 k T_eq).
-    let t_eq_k = set.irradiation.t_eq_k().max(1.0);
+    let t_eq_k = set.planet.irradiation.t_eq_k().max(1.0);
     let r_bondi_cm = G_CGS * m_p * BONDI_MU * kelvin_api::constants::M_U_CGS
         / (2.0 * kelvin_api::constants::K_BOLTZMANN_CGS * t_eq_k);
     let cap_cm = (set.controls.initial_max_hill_fraction * set.r_hill_cm)
@@ -167,7 +167,7 @@ pub fn hottest_bound(
             &set,
             direct.s_kb,
             s_hi,
-            1e-3 * set.irradiation.f_bol_erg_cm2_s,
+            1e-3 * set.planet.irradiation.f_bol_erg_cm2_s,
         ) {
             if s2 > direct.s_kb {
                 return Ok((s2, m2));
@@ -186,15 +186,7 @@ pub(super) fn solve_static(
     s_c: f64,
     l_scale: f64,
 ) -> Result<StaticModel, StaticFailure> {
-    let ctx = Context {
-        phys: set.phys,
-        comp: set.comp,
-        age_s: 0.0,
-        irradiation: set.irradiation,
-        l_scale,
-        mode: Mode::StaticEntropy(s_c),
-        boundary_guess: None,
-    };
+    let ctx = set.static_context(l_scale, Mode::StaticEntropy(s_c));
     match solver::newton_with(
         &ctx,
         &crate::mlt::Transport::from_controls(set.controls),
@@ -270,14 +262,14 @@ pub(super) fn continue_in_flux_capped(
     s_hi: f64,
     f_min: f64,
 ) -> Result<Option<(f64, StaticModel)>, EngineError> {
-    let target = set.irradiation.f_bol_erg_cm2_s;
+    let target = set.planet.irradiation.f_bol_erg_cm2_s;
     let mut f_start = target / 10.0;
     let mut start = None;
     while f_start >= f_min {
         // Trials at a lower flux say nothing about the planet's own irradiation: do not
         // log their microphysics errors.
         let low = Setup {
-            irradiation: set.at_flux(f_start),
+            planet: set.at_flux(f_start),
             domain_log: None,
             ..*set
         };
@@ -296,7 +288,7 @@ pub(super) fn continue_in_flux_capped(
     while f < target {
         let f_next = (f * factor).min(target);
         let step = Setup {
-            irradiation: set.at_flux(f_next),
+            planet: set.at_flux(f_next),
             ..*set
         };
         match relax_static(&step, &sm.model, s_kb) {
@@ -314,7 +306,7 @@ pub(super) fn continue_in_flux_capped(
                         return Ok(None);
                     }
                     let here = Setup {
-                        irradiation: set.at_flux(f),
+                        planet: set.at_flux(f),
                         ..*set
                     };
                     match relax_static(&here, &sm.model, s_kb) {

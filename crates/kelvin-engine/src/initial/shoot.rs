@@ -93,9 +93,10 @@ impl Shooter<'_, '_> {
     fn isothermal(&self, ln_p: f64) -> Result<(f64, f64), PhysicsError> {
         let st = self
             .set
+            .planet
             .phys
             .eos
-            .eval_pt(self.set.comp, ln_p, self.ln_t_b)
+            .eval_pt(self.set.planet.comp, ln_p, self.ln_t_b)
             .map_err(|source| PhysicsError::Eos { zone: 0, source })?;
         Ok((st.ln_rho.val, st.s.val))
     }
@@ -106,7 +107,13 @@ impl Shooter<'_, '_> {
     /// below T_b: the guess then follows the isothermal layer, which does not need it.
     /// Returns (ln T, ∇_ad, ln ρ), ln ρ being the adiabat's at that ln T (NaN for the marker).
     fn adiabat_or_colder(&self, ln_p: f64, guess: f64) -> Result<(f64, f64, f64), PhysicsError> {
-        match adiabat_point(self.set.phys, self.set.comp, ln_p, self.s_c, guess) {
+        match adiabat_point(
+            self.set.planet.phys,
+            self.set.planet.comp,
+            ln_p,
+            self.s_c,
+            guess,
+        ) {
             Ok((lt, gad, lr)) => Ok((lt, gad.clamp(0.0, 1.0), lr)),
             Err(e) => match self.isothermal(ln_p) {
                 Ok((_, s_b)) if s_b > self.s_c => Ok((self.ln_t_b - 1.0, 0.0, f64::NAN)),
@@ -134,7 +141,9 @@ impl Shooter<'_, '_> {
         let (ln_p, ln_t, m) = at;
         if !*found && ln_t_ad >= self.ln_t_b {
             *found = true;
-            if let Ok(z) = solver::zone_state(self.set.phys, self.set.comp, ln_p, ln_t, 0) {
+            if let Ok(z) =
+                solver::zone_state(self.set.planet.phys, self.set.planet.comp, ln_p, ln_t, 0)
+            {
                 *l_rcb = z.grad_ad
                     * 16.0
                     * PI
@@ -206,15 +215,7 @@ pub(super) fn shoot(
     keep: bool,
 ) -> Result<Shot, PhysicsError> {
     let m_p = set.m_core_g + set.m_env_g;
-    let ctx = Context {
-        phys: set.phys,
-        comp: set.comp,
-        age_s: 0.0,
-        irradiation: set.irradiation,
-        l_scale: l,
-        mode: Mode::StaticEntropy(s_c),
-        boundary_guess: None,
-    };
+    let ctx = set.static_context(l, Mode::StaticEntropy(s_c));
     let bnd = solver::eval_boundary(&ctx, l, r_surf, m_p)?;
     let sh = Shooter {
         set,

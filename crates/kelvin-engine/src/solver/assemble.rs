@@ -18,7 +18,12 @@ pub const MLT_FD_STEP: f64 = 1e-4;
 
 /// ln(c_P δ^{1/2}) at (ln P, ln T), or `None` where c_P or δ is not positive.
 pub(super) fn ln_cp_sqrt_delta(ctx: &Context<'_>, ln_p: f64, ln_t: f64) -> Option<f64> {
-    let st = ctx.phys.eos.eval_pt(ctx.comp, ln_p, ln_t).ok()?;
+    let st = ctx
+        .planet
+        .phys
+        .eos
+        .eval_pt(ctx.planet.comp, ln_p, ln_t)
+        .ok()?;
     let delta = -st.ln_rho.d_ln_t;
     if st.cp > 0.0 && delta > 0.0 && st.cp.is_finite() && delta.is_finite() {
         Some(st.cp.ln() + 0.5 * delta.ln())
@@ -117,8 +122,8 @@ pub fn assemble_reusing(
     };
     for k in 0..n {
         zones.push(zone_state(
-            ctx.phys,
-            ctx.comp,
+            ctx.planet.phys,
+            ctx.planet.comp,
             model.ln_p[k],
             model.ln_t[k],
             k + 1,

@@ -156,17 +156,26 @@ pub enum Mode<'a> {
     StaticLuminosity(f64),
 }
 
-/// Everything fixed during one Newton solve.
+/// The planet a solve is of: its physics, its envelope composition and its irradiation. One
+/// value shared by every solve of an initial-model construction ([`crate::initial::Setup`])
+/// and of an evolution step ([`Context`]).
 #[derive(Clone, Copy)]
-pub struct Context<'a> {
+pub struct PlanetPhysics<'a> {
     /// The physics.
     pub phys: &'a Physics,
     /// Envelope composition.
     pub comp: &'a Composition,
-    /// Age at the end of the step [s].
-    pub age_s: f64,
     /// Bolometric flux at the planet and Bond albedo.
     pub irradiation: Irradiation,
+}
+
+/// Everything fixed during one Newton solve.
+#[derive(Clone, Copy)]
+pub struct Context<'a> {
+    /// The planet.
+    pub planet: PlanetPhysics<'a>,
+    /// Age at the end of the step [s].
+    pub age_s: f64,
     /// Luminosity scale L_s [erg s⁻¹].
     pub l_scale: f64,
     /// Equation mode.
@@ -241,7 +250,7 @@ pub fn eval_boundary(
     r0: f64,
     m_total: f64,
 ) -> Result<Boundary, PhysicsError> {
-    let bid = ctx.phys.boundary.id();
+    let bid = ctx.planet.phys.boundary.id();
     // L_1 may be of either sign: L_1 < 0 is a net inward flux through the surface (see
     // `BoundaryInput::l_erg_s`); the boundary reports where T⁴ ≤ 0 makes that impossible.
     if !l0.is_finite() {
@@ -256,14 +265,14 @@ pub fn eval_boundary(
         r_cm: r0,
         m_g: m_total,
         age_s: ctx.age_s,
-        irradiation: ctx.irradiation,
+        irradiation: ctx.planet.irradiation,
         guess: ctx.boundary_guess,
     };
-    let b = ctx.phys.boundary.eval(
+    let b = ctx.planet.phys.boundary.eval(
         &input,
-        ctx.phys.eos.as_ref(),
-        ctx.phys.opacity.as_ref(),
-        ctx.comp,
+        ctx.planet.phys.eos.as_ref(),
+        ctx.planet.phys.opacity.as_ref(),
+        ctx.planet.comp,
     )?;
     for (what, value) in [
         ("ln_p", b.ln_p),
@@ -295,15 +304,15 @@ pub fn fill_photospheres(
         r_cm: model.ln_r[0].exp(),
         m_g: model.m_total_g(),
         age_s: ctx.age_s,
-        irradiation: ctx.irradiation,
+        irradiation: ctx.planet.irradiation,
         guess: Some((sys.boundary.ln_p, sys.boundary.ln_t)),
     };
-    let mut b = ctx.phys.boundary.photospheres(
+    let mut b = ctx.planet.phys.boundary.photospheres(
         &input,
         &sys.boundary,
-        ctx.phys.eos.as_ref(),
-        ctx.phys.opacity.as_ref(),
-        ctx.comp,
+        ctx.planet.phys.eos.as_ref(),
+        ctx.planet.phys.opacity.as_ref(),
+        ctx.planet.comp,
     )?;
     if (b.r_visible_cm.is_nan() || b.t_visible_k.is_nan()) && b.p_visible > b.ln_p.exp() {
         if let Some((r, t)) = interior_level(model, b.ln_p, b.ln_t, b.p_visible.ln()) {
@@ -319,7 +328,7 @@ pub fn fill_photospheres(
     ] {
         if !(value.is_finite() && value > 0.0) {
             return Err(PhysicsError::BadValue {
-                component: ctx.phys.boundary.id(),
+                component: ctx.planet.phys.boundary.id(),
                 what,
                 value,
             });

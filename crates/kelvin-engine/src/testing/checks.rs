@@ -6,7 +6,7 @@
 
 use crate::initial::{static_model_at_entropy, Setup, StaticModel};
 use crate::mlt::{u_parameter, Convection, Transport};
-use crate::solver::{assemble_with, Context, Mode, System};
+use crate::solver::{assemble_with, Context, Mode, PlanetPhysics, System};
 use crate::{Controls, Model, Physics};
 use kelvin_api::constants::G_CGS;
 use kelvin_api::constants::{AU_CGS, M_EARTH_CGS, YEAR_S};
@@ -24,15 +24,17 @@ pub fn setup_static(
     let r_core = phys.core.radius_cm(m_core).unwrap();
     let a = 0.1 * AU_CGS;
     let set = Setup {
-        phys,
-        comp,
+        planet: PlanetPhysics {
+            phys,
+            comp,
+            irradiation: Irradiation {
+                f_bol_erg_cm2_s: phys.host.f_bol_erg_cm2_s(0.0, a).unwrap(),
+                bond_albedo: 0.0,
+            },
+        },
         m_core_g: m_core,
         r_core_cm: r_core,
         m_env_g: 0.1 * M_EARTH_CGS,
-        irradiation: Irradiation {
-            f_bol_erg_cm2_s: phys.host.f_bol_erg_cm2_s(0.0, a).unwrap(),
-            bond_albedo: 0.0,
-        },
         r_hill_cm: 1e11,
         r_max_cm: 1e11,
         controls,
@@ -61,13 +63,15 @@ pub fn evolve_context<'a>(
     s_prev: &'a [f64],
 ) -> Context<'a> {
     Context {
-        phys,
-        comp,
-        age_s: 1e6 * YEAR_S,
-        irradiation: Irradiation {
-            f_bol_erg_cm2_s: phys.host.f_bol_erg_cm2_s(0.0, 0.1 * AU_CGS).unwrap(),
-            bond_albedo: 0.0,
+        planet: PlanetPhysics {
+            phys,
+            comp,
+            irradiation: Irradiation {
+                f_bol_erg_cm2_s: phys.host.f_bol_erg_cm2_s(0.0, 0.1 * AU_CGS).unwrap(),
+                bond_albedo: 0.0,
+            },
         },
+        age_s: 1e6 * YEAR_S,
         l_scale: model.l[0].abs(),
         mode: Mode::Evolve {
             dt_s: 1e4 * YEAR_S,
