@@ -11,18 +11,10 @@ mod common;
 /// CR16 Table 1 (the project's transcription in reference/table1_jovian_radii.csv):
 /// radius [R⊕] at `age_gyr`, `a_au`, core `core_mearth`, total mass `mass_mjup`.
 fn table1(age_gyr: f64, a_au: f64, core_mearth: f64, mass_mjup: f64) -> f64 {
-    let path = concat!(
-        env!("CARGO_MANIFEST_DIR"),
-        "/../../reference/table1_jovian_radii.csv"
-    );
-    let text = std::fs::read_to_string(path).unwrap_or_else(|e| panic!("{path}: {e}"));
-    for line in text.lines().skip(1) {
-        let v: Vec<f64> = line.split(',').map(|x| x.trim().parse().unwrap()).collect();
-        if v[0] == age_gyr && v[1] == a_au && v[2] == core_mearth && v[3] == mass_mjup {
-            return v[4];
-        }
-    }
-    panic!("no Table 1 cell for {age_gyr} Gyr, {a_au} AU, {core_mearth} M⊕, {mass_mjup} M_J");
+    let key = [age_gyr, a_au, core_mearth, mass_mjup];
+    common::reference_value("table1_jovian_radii.csv", &key, 4).unwrap_or_else(|| {
+        panic!("no Table 1 cell for {age_gyr} Gyr, {a_au} AU, {core_mearth} M⊕, {mass_mjup} M_J")
+    })
 }
 
 /// A coreless 1 M_J planet at 0.02 AU (the engine's 0.02 M⊕ stand-in core, as the Table 1
@@ -45,13 +37,7 @@ fn coreless_jupiter_at_0p02_au_starts_hot() {
         ("run.mass_loss", "false".into()),
         ("run.age_gyr", "0.3".into()),
     ]);
-    let s = evolve(
-        &run.spec,
-        &run.physics,
-        &Controls::default(),
-        &mut NullObserver,
-    )
-    .unwrap();
+    let s = common::evolve_quietly(&run, &Controls::default());
     assert_eq!(s.stop, StopReason::MaxAge, "{s:?}");
     let r = s.final_row.as_ref().unwrap().radius_rearth;
     let expected = table1(0.3, 0.02, 0.0, 1.0);

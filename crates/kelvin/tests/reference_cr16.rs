@@ -15,24 +15,13 @@ use kelvin::engine::*;
 
 /// CR16 Table 2 (the project's transcription in reference/table2_rocky_10gyr_radii.csv).
 fn table2(flux: f64, mass: f64, f_env: f64) -> f64 {
-    let path = concat!(
-        env!("CARGO_MANIFEST_DIR"),
-        "/../../reference/table2_rocky_10gyr_radii.csv"
-    );
-    let text = std::fs::read_to_string(path).unwrap_or_else(|e| panic!("{path}: {e}"));
-    for line in text.lines().skip(1) {
-        let v: Vec<f64> = line.split(',').map(|x| x.trim().parse().unwrap()).collect();
-        if (v[0] - flux).abs() < 1e-9 && (v[1] - mass).abs() < 1e-9 && (v[2] - f_env).abs() < 1e-12
-        {
-            return v[3];
-        }
-    }
-    panic!("no Table 2 cell for F = {flux}, M = {mass}, f_env = {f_env}");
+    common::reference_value("table2_rocky_10gyr_radii.csv", &[flux, mass, f_env], 3)
+        .unwrap_or_else(|| panic!("no Table 2 cell for F = {flux}, M = {mass}, f_env = {f_env}"))
 }
 
 fn radius_at_10_gyr(flux: f64, mass: f64, f_env: f64, controls: &Controls) -> (f64, RunSummary) {
     let run = printed_run(&planet_at_flux(flux, mass, f_env));
-    let s = evolve(&run.spec, &run.physics, controls, &mut NullObserver).unwrap();
+    let s = common::evolve_quietly(&run, controls);
     assert_eq!(s.stop, StopReason::MaxAge, "{s:?}");
     (s.final_row.as_ref().unwrap().radius_rearth, s)
 }
@@ -92,13 +81,7 @@ fn jupiter_radius_at_4_56_gyr() {
         ("run.mass_loss", "false".into()),
         ("run.age_gyr", "4.56".into()),
     ]);
-    let s = evolve(
-        &run.spec,
-        &run.physics,
-        &Controls::default(),
-        &mut NullObserver,
-    )
-    .unwrap();
+    let s = common::evolve_quietly(&run, &Controls::default());
     assert_eq!(s.stop, StopReason::MaxAge);
     let row = s.final_row.unwrap();
     println!(
@@ -147,7 +130,7 @@ fn stripping_age_with_mass_loss_is_converged_in_time_step() {
             ("planet.f_env", "0.02".into()),
             ("planet.a_au", "0.1".into()),
         ]);
-        let s = evolve(&run.spec, &run.physics, controls, &mut NullObserver).unwrap();
+        let s = common::evolve_quietly(&run, controls);
         match s.stop {
             StopReason::EnvelopeStripped { age_yr } => (age_yr, s.steps),
             other => panic!("expected stripping, got {other:?}"),
