@@ -110,3 +110,33 @@ fn unknown_core_is_refused() {
     let err = Config::from_toml_str("[planet]\ncore = \"granite\"\n", "t.toml").unwrap_err();
     assert!(err.to_string().contains("granite"), "{err}");
 }
+
+/// The serialised form is what every run directory's `config.toml` records: the field order,
+/// the names and the default values are pinned here, byte for byte.
+#[test]
+fn serialised_default_config_is_unchanged() {
+    let text = toml::to_string(&Config::default()).unwrap();
+    assert_eq!(text, include_str!("golden/default.toml"));
+}
+
+/// As [`serialised_default_config_is_unchanged`], with every optional key set (they are
+/// skipped when unset), so their places in the order are pinned too.
+#[test]
+fn serialised_config_with_every_option_is_unchanged() {
+    let mut c = Config {
+        preset: Some("cr16_lineage".into()),
+        ..Config::default()
+    };
+    c.planet.mass_mearth = Some(9.41);
+    c.planet.f_env = Some(0.22);
+    c.planet.a_au = Some(0.1283);
+    c.planet.flux_fearth = Some(10.0);
+    c.planet.initial_entropy_kb = Some(9.5);
+    c.planet.initial_luminosity_erg_s = Some(1e26);
+    c.planet.initial_radius_rearth = Some(3.0);
+    c.eos.data_dir = Some("/data/kelvin".into());
+    let text = toml::to_string(&c).unwrap();
+    assert_eq!(text, include_str!("golden/every_option.toml"));
+    let back: Config = toml::from_str(&text).unwrap();
+    assert_eq!(back, c);
+}
