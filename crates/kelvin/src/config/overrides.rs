@@ -6,8 +6,9 @@
 use super::{sections, ConfigError};
 use crate::suggest::nearest;
 
-/// The documented (section, key) of a dotted key, or a typed error naming the nearest valid
-/// one; `origin` names where the key came from in errors.
+/// The documented (section, key) of a dotted key (an old name of a key gives the key's
+/// current name), or a typed error naming the nearest valid one; `origin` names where the
+/// key came from in errors.
 pub fn split_dotted(key: &str, origin: &str) -> Result<(&'static str, &'static str), ConfigError> {
     let (sec, k) = key
         .split_once('.')
@@ -20,13 +21,13 @@ pub fn split_dotted(key: &str, origin: &str) -> Result<(&'static str, &'static s
             suggestion: nearest(sec, secs.iter().map(|(s, _)| *s)).map(str::to_string),
         });
     };
-    match fields.iter().find(|f| f.key == k) {
+    match fields.iter().find(|f| f.accepts(k)) {
         Some(f) => Ok((section, f.key)),
         None => Err(ConfigError::UnknownKey {
             origin: origin.into(),
             section: sec.into(),
             key: k.into(),
-            suggestion: nearest(k, fields.iter().map(|f| f.key)).map(str::to_string),
+            suggestion: super::nearest_key(k, fields),
             valid: fields.iter().map(|f| f.key.to_string()).collect(),
         }),
     }
@@ -63,6 +64,14 @@ pub fn set_dotted(
             t.remove("a_au");
         }
         _ => {}
+    }
+    // The value set under the key's current name replaces one a file gave under an old name.
+    for (_, fields) in sections().into_iter().filter(|(s, _)| *s == section) {
+        for f in fields.iter().filter(|f| f.key == k) {
+            for old in f.aliases {
+                t.remove(*old);
+            }
+        }
     }
     t.insert(k.into(), value);
     Ok(())

@@ -140,3 +140,118 @@ fn serialised_config_with_every_option_is_unchanged() {
     let back: Config = toml::from_str(&text).unwrap();
     assert_eq!(back, c);
 }
+
+/// Both ways, for every section: every key the configuration serialises (with every optional
+/// key set) is documented, and every documented key (and old name) is one it reads.
+#[test]
+fn every_documented_key_exists_and_every_key_is_documented() {
+    let c: Config = toml::from_str(include_str!("golden/every_option.toml")).unwrap();
+    let v = toml::Value::try_from(c).unwrap();
+    let secs = sections();
+    assert_eq!(secs.len(), 8);
+    for (sec, fields) in &secs {
+        let t = v.get(*sec).and_then(|s| s.as_table()).unwrap();
+        let mut keys: Vec<&str> = t.keys().map(String::as_str).collect();
+        keys.sort_unstable();
+        let documented: Vec<&str> = fields.iter().map(|f| f.key).collect();
+        let mut sorted = documented.clone();
+        sorted.sort_unstable();
+        assert_eq!(
+            keys, sorted,
+            "[{sec}]: serialised keys and documented keys differ"
+        );
+        for f in fields.iter() {
+            for old in f.aliases {
+                assert!(
+                    !documented.contains(old),
+                    "[{sec}] {old} is a key and an alias"
+                );
+            }
+        }
+    }
+}
+
+/// `kelvin defaults` shows one short line of meaning per key; the long text is docs/config.md.
+#[test]
+fn every_key_has_one_short_line_of_meaning_and_a_unit() {
+    for (sec, fields) in sections() {
+        for f in fields {
+            let n = f.doc.chars().count();
+            assert!(
+                (10..=88).contains(&n) && !f.doc.contains('\n'),
+                "[{sec}] {}: meaning of {n} characters",
+                f.key
+            );
+            assert!(!f.unit.is_empty(), "[{sec}] {}: no unit", f.key);
+        }
+    }
+    let text = defaults_toml();
+    assert!(text.contains("docs/config.md"));
+    let reference = include_str!("../../../../docs/config.md");
+    for (sec, fields) in sections() {
+        assert!(
+            reference.contains(&format!("## [{sec}]")),
+            "docs/config.md: no [{sec}]"
+        );
+        for f in fields {
+            assert!(
+                reference.contains(&format!("`{}`", f.key)),
+                "docs/config.md: no [{sec}] {}",
+                f.key
+            );
+        }
+    }
+}
+
+kelvin_api::config_section! {
+    /// A section with a renamed key, for the tests of old names.
+    #[section = "renamed"]
+    pub struct Renamed {
+        /// a key renamed from `age` to say its unit
+        #[aliases = ["age"]]
+        #[unit = "Gyr"]
+        pub age_gyr: f64 = 10.0,
+        /// a key that was never renamed
+        #[unit = "1"]
+        pub count: usize = 3,
+    }
+}
+
+#[test]
+fn an_old_key_name_is_read_refused_twice_and_listed() {
+    use kelvin_api::docs::Documented;
+    let secs = [(Renamed::SECTION, Renamed::FIELDS)];
+    // Read: serde's alias and the unknown-key check both accept the old name.
+    let r: Renamed = toml::from_str("age = 2.5").unwrap();
+    assert_eq!(
+        r,
+        Renamed {
+            age_gyr: 2.5,
+            count: 3
+        }
+    );
+    let t: toml::Table = toml::from_str("[renamed]\nage = 2.5\n").unwrap();
+    check_keys_in(&t, "t.toml", &secs).unwrap();
+    let t: toml::Table = toml::from_str("[renamed]\nages = 2.5\n").unwrap();
+    let err = check_keys_in(&t, "t.toml", &secs).unwrap_err();
+    assert!(err.to_string().contains("did you mean `age_gyr`"), "{err}");
+    // Renamed to the current name before presets are merged; both names at once are refused.
+    let mut t: toml::Table = toml::from_str("[renamed]\nage = 2.5\n").unwrap();
+    rename_old_keys(&mut t, &secs).unwrap();
+    assert_eq!(t["renamed"].get("age_gyr"), Some(&toml::Value::Float(2.5)));
+    assert_eq!(t["renamed"].get("age"), None);
+    let mut t: toml::Table = toml::from_str("[renamed]\nage = 2.5\nage_gyr = 1.0\n").unwrap();
+    let err = rename_old_keys(&mut t, &secs).unwrap_err();
+    assert!(err.to_string().contains("old name"), "{err}");
+    // Listed by `kelvin defaults`.
+    let d = toml::Value::try_from(Renamed::default()).unwrap();
+    let text = defaults::section_toml(Renamed::SECTION, Renamed::FIELDS, Some(&d));
+    assert_eq!(
+        text,
+        "\n[renamed]\n\
+         # a key renamed from `age` to say its unit [Gyr] (alias: age)\n\
+         age_gyr = 10.0\n\
+         # a key that was never renamed [1]\n\
+         count = 3\n"
+    );
+}
