@@ -28,7 +28,10 @@ pub struct Preset {
 }
 
 /// Every preset.
-pub const PRESETS: &[Preset] = &[Preset {
+pub const PRESETS: &[Preset] = &[CR16_LINEAGE, CR16_PRINTED];
+
+/// The choices of the CR16 code lineage's public drivers.
+const CR16_LINEAGE: Preset = Preset {
     name: "cr16_lineage",
     doc: "the choices of public MESA drivers of the CR16 code lineage (docs/physics-params.md §8): evidence about CR16's runs, not a fact about them",
     settings: &[
@@ -81,7 +84,48 @@ pub const PRESETS: &[Preset] = &[Preset {
             source: "§8c: Mdot = eps pi F_XUV R_p^3/(G M_p)",
         },
     ],
-}];
+};
+
+/// The defaults before issue 13 made the lineage's thermal choices the defaults: the
+/// "earlier defaults" row of docs/validation.md's CR16-lineage ablation, docs/decisions.md
+/// ("Atmosphere defaults", "The lineage's thermal choices are the defaults"), and the
+/// `Default`s of the library types (`SunUnit`, `Guillot10Params`, `CoreRadiusRelation`).
+const CR16_PRINTED: Preset = Preset {
+    name: "cr16_printed",
+    doc: "kelvin's defaults before issue 13 made the CR16 lineage's thermal choices the defaults (docs/decisions.md; the 'earlier defaults' of docs/validation.md's CR16-lineage ablation): the IAU Sun, A = 0, MESA's kappa_v, the opacity tables at the boundary and CR16 §2.1's core fits; tau_boundary = 2/3 and CR16's printed escape are the defaults already",
+    settings: &[
+        PresetSetting {
+            section: "host",
+            key: "flux_unit",
+            value: "\"iau2015\"",
+            source: "IAU 2015 nominal L_sun = 3.828e33 erg/s, F_earth = L_sun/(4 pi AU^2); SunUnit::default()",
+        },
+        PresetSetting {
+            section: "atm",
+            key: "bond_albedo",
+            value: "0.0",
+            source: "A = 0: the Fortney et al. 2007 albedos CR16 §2.2 cite were not located (physics-params.md §3); Guillot10Params::default()",
+        },
+        PresetSetting {
+            section: "atm",
+            key: "kappa_v_cm2_g",
+            value: "0.004",
+            source: "MESA r7623's atm_irradiated_kap_v = 4e-3 cm^2 g^-1 (physics-params.md §2b); Guillot10Params::default()",
+        },
+        PresetSetting {
+            section: "atm",
+            key: "thermal_opacity",
+            value: "\"tables\"",
+            source: "the [kap] Rosseland-mean tables at the boundary; Guillot10Params::default()",
+        },
+        PresetSetting {
+            section: "planet",
+            key: "core_radius",
+            value: "\"cr16_fits\"",
+            source: "CR16 §2.1 fits of Rogers et al. 2011 (rocky 0.97 M^0.28, icerock 1.27 M^0.27; icerock5050 FMB07 eqs. 7-8); CoreRadiusRelation::default()",
+        },
+    ],
+};
 
 /// The preset named `name`, or a typed error naming the valid ones.
 pub fn preset(name: &str, origin: &str) -> Result<&'static Preset, ConfigError> {

@@ -255,3 +255,41 @@ fn an_old_key_name_is_read_refused_twice_and_listed() {
          count = 3\n"
     );
 }
+
+#[test]
+fn preset_cr16_printed_restores_the_defaults_before_the_lineage() {
+    use kelvin_planet::atm::Guillot10Params;
+    let c = Config::from_preset("cr16_printed").unwrap();
+    assert_eq!(c.preset.as_deref(), Some("cr16_printed"));
+    assert_eq!(c.host.flux_unit, SunUnit::Iau2015);
+    assert_eq!(c.atm.bond_albedo, 0.0);
+    assert_eq!(c.atm.kappa_v_cm2_g, 4e-3);
+    assert_eq!(c.atm.thermal_opacity, ThermalOpacity::Tables);
+    assert_eq!(c.planet.core_radius, CoreRadiusRelation::Cr16Fits);
+    // The library types' own defaults are these printed-paper choices.
+    let g = Guillot10Params::default();
+    assert_eq!(
+        (g.bond_albedo, g.kappa_v_cm2_g, g.thermal_opacity),
+        (
+            c.atm.bond_albedo,
+            c.atm.kappa_v_cm2_g,
+            c.atm.thermal_opacity
+        )
+    );
+    assert_eq!(c.atm.tau_boundary, g.tau_boundary);
+    assert_eq!(SunUnit::default(), c.host.flux_unit);
+    assert_eq!(CoreRadiusRelation::default(), c.planet.core_radius);
+    // Everything else is the defaults (CR16's printed escape among them).
+    let mut d = Config::default();
+    d.preset = c.preset.clone();
+    d.host.flux_unit = c.host.flux_unit;
+    d.atm = c.atm.clone();
+    d.planet.core_radius = c.planet.core_radius;
+    assert_eq!(c, d);
+    assert_eq!(c.escape.xuv, XuvHistory::Ribas05);
+    assert_eq!(c.escape.formula, EscapeFormula::Cr16);
+    // A file's own keys win over it.
+    let e = Config::from_toml_str("preset = \"cr16_printed\"\n[atm]\nbond_albedo = 0.3\n", "t")
+        .unwrap();
+    assert_eq!((e.atm.bond_albedo, e.atm.kappa_v_cm2_g), (0.3, 4e-3));
+}
