@@ -280,8 +280,10 @@ fn preset_cr16_printed_restores_the_defaults_before_the_lineage() {
     assert_eq!(SunUnit::default(), c.host.flux_unit);
     assert_eq!(CoreRadiusRelation::default(), c.planet.core_radius);
     // Everything else is the defaults (CR16's printed escape among them).
-    let mut d = Config::default();
-    d.preset = c.preset.clone();
+    let mut d = Config {
+        preset: c.preset.clone(),
+        ..Config::default()
+    };
     d.host.flux_unit = c.host.flux_unit;
     d.atm = c.atm.clone();
     d.planet.core_radius = c.planet.core_radius;
