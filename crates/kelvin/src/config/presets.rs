@@ -92,7 +92,7 @@ const CR16_LINEAGE: Preset = Preset {
 /// `Default`s of the library types (`SunUnit`, `Guillot10Params`, `CoreRadiusRelation`).
 const CR16_PRINTED: Preset = Preset {
     name: "cr16_printed",
-    doc: "kelvin's defaults before issue 13 made the CR16 lineage's thermal choices the defaults (docs/decisions.md; the 'earlier defaults' of docs/validation.md's CR16-lineage ablation): the IAU Sun, A = 0, MESA's kappa_v, the opacity tables at the boundary and CR16 §2.1's core fits; tau_boundary = 2/3 and CR16's printed escape are the defaults already",
+    doc: "kelvin's defaults before issue 13 (docs/decisions.md; the earlier defaults of docs/validation.md's CR16-lineage ablation); tau_boundary = 2/3 and CR16's printed escape are the defaults already",
     settings: &[
         PresetSetting {
             section: "host",
@@ -104,13 +104,13 @@ const CR16_PRINTED: Preset = Preset {
             section: "atm",
             key: "bond_albedo",
             value: "0.0",
-            source: "A = 0: the Fortney et al. 2007 albedos CR16 §2.2 cite were not located (physics-params.md §3); Guillot10Params::default()",
+            source: "A = 0: the Fortney et al. 2007 albedos CR16 §2.2 cite were not located (docs/physics-params.md §3); Guillot10Params::default()",
         },
         PresetSetting {
             section: "atm",
             key: "kappa_v_cm2_g",
             value: "0.004",
-            source: "MESA r7623's atm_irradiated_kap_v = 4e-3 cm^2 g^-1 (physics-params.md §2b); Guillot10Params::default()",
+            source: "MESA r7623's atm_irradiated_kap_v = 4e-3 cm^2 g^-1 (docs/physics-params.md §2b); Guillot10Params::default()",
         },
         PresetSetting {
             section: "atm",
