@@ -179,7 +179,11 @@ fn rogers_seager10_boundary_pressure() {
         max_relative = 1e-9
     );
     // The tables path does consult the (failing) opacity.
-    let tables = Guillot10::new(Guillot10Params::default()).unwrap();
+    let tables = Guillot10::new(Guillot10Params {
+        thermal_opacity: ThermalOpacity::Tables,
+        ..Guillot10Params::default()
+    })
+    .unwrap();
     assert!(tables.boundary(&input, &eos, &FailingKappa).is_err());
 }
 

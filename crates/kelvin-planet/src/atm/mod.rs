@@ -235,7 +235,7 @@ impl Default for Guillot10Params {
             max_newton_iterations: 60,
             newton_tolerance: 1e-12,
             photosphere_step_ln_p: PHOTOSPHERE_STEP_LN_P,
-            thermal_opacity: ThermalOpacity::Tables,
+            thermal_opacity: ThermalOpacity::RogersSeager10,
         }
     }
 }

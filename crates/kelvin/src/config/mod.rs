@@ -163,7 +163,7 @@ kelvin_api::config_section! {
         pub core_luminosity: bool = true,
         /// core mass-radius relation (lineage_v40, cr16_fits, rogers_v40_10pa, ...)
         #[unit = "-"]
-        pub core_radius: CoreRadiusRelation = CoreRadiusRelation::LineageV40,
+        pub core_radius: CoreRadiusRelation = CoreRadiusRelation::default(),
     }
 }
 
@@ -232,13 +232,13 @@ kelvin_api::config_section! {
         pub luminosity_lsun: f64 = 1.0,
         /// host mass, for the Hill radius of the tidal factor (Erkaev et al. 2007)
         #[unit = "M_sun"]
-        pub mass_msun: f64 = 1.0,
+        pub mass_msun: f64 = host_default().mass_msun,
         /// XUV law scaled to the host: bolometric (times L_bol/L_sun) or solar (CR16)
         #[unit = "-"]
-        pub xuv_scaling: XuvScaling = XuvScaling::Solar,
+        pub xuv_scaling: XuvScaling = host_default().xuv_scaling,
         /// the Sun behind L_sun and F_earth: iau2015 or sun5800k (the CR16 lineage's)
         #[unit = "-"]
-        pub flux_unit: SunUnit = SunUnit::Sun5800K,
+        pub flux_unit: SunUnit = host_default().sun,
         /// (B-V)_0 colour of the host, for escape.xuv = jackson12
         #[unit = "mag"]
         pub b_minus_v: f64 = 0.65,
@@ -273,13 +273,17 @@ kelvin_api::config_section! {
     }
 }
 
-/// The run defaults of the boundary are the CR16 lineage's evolve-phase atmosphere and
-/// irradiation (docs/physics-params.md §8a–b; docs/decisions.md): κ_v = 1/300 cm² g⁻¹, the
-/// Rogers & Seager (2010) thermal opacity, A = 0.1, τ = 2/3. (The library's own
-/// `Guillot10Params::default()` keeps MESA's κ_v = 4e-3, the tables and A = 0.)
-pub const DEFAULT_KAPPA_V_CM2_G: f64 = 1.0 / 300.0;
-/// Default Bond albedo: the lineage's one constant for every planet (docs/physics-params.md §8a).
-pub const DEFAULT_BOND_ALBEDO: f64 = 0.1;
+/// The defaults of the physics types a run is built from: each config default below is the
+/// physics crate's own (one set of defaults; docs/physics-params.md §8a–d for the CR16 lineage
+/// values they hold: κ_v = 1/300 cm² g⁻¹, the Rogers & Seager 2010 κ_th, A = 0.1, the 5800 K Sun,
+/// the v40 rocky cores).
+fn atm_default() -> kelvin_planet::atm::Guillot10Params {
+    kelvin_planet::atm::Guillot10Params::default()
+}
+
+fn host_default() -> kelvin_planet::HostParams {
+    kelvin_planet::HostParams::default()
+}
 
 kelvin_api::config_section! {
     /// `[atm]`: the irradiated grey atmosphere and outer boundary (Guillot 2010 eq. 49).
@@ -287,16 +291,16 @@ kelvin_api::config_section! {
     pub struct AtmConfig {
         /// thermal optical depth of the outer boundary (CR16 §2.2: radii at 2/3)
         #[unit = "1"]
-        pub tau_boundary: f64 = kelvin_planet::atm::Guillot10Params::default().tau_boundary,
+        pub tau_boundary: f64 = atm_default().tau_boundary,
         /// visible opacity kappa_v of Guillot (2010) eq. 49
         #[unit = "cm^2 g^-1"]
-        pub kappa_v_cm2_g: f64 = DEFAULT_KAPPA_V_CM2_G,
+        pub kappa_v_cm2_g: f64 = atm_default().kappa_v_cm2_g,
         /// Bond albedo A, T_eq^4 = (1 - A) F / (4 sigma)
         #[unit = "1"]
-        pub bond_albedo: f64 = DEFAULT_BOND_ALBEDO,
+        pub bond_albedo: f64 = kelvin_engine::planet::DEFAULT_BOND_ALBEDO,
         /// thermal opacity of the boundary and the atmosphere above it: rogers_seager10 or tables
         #[unit = "-"]
-        pub thermal_opacity: ThermalOpacity = ThermalOpacity::RogersSeager10,
+        pub thermal_opacity: ThermalOpacity = atm_default().thermal_opacity,
     }
 }
 

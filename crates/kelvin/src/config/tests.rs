@@ -256,9 +256,45 @@ fn an_old_key_name_is_read_refused_twice_and_listed() {
     );
 }
 
+/// One set of defaults: what `kelvin evolve` runs is the physics crates' own `Default`.
+#[test]
+fn run_defaults_are_the_physics_crates_defaults() {
+    use kelvin_planet::atm::Guillot10Params;
+    let c = Config::default();
+    let g = Guillot10Params::default();
+    assert_eq!(
+        (
+            c.atm.tau_boundary,
+            c.atm.kappa_v_cm2_g,
+            c.atm.thermal_opacity
+        ),
+        (g.tau_boundary, g.kappa_v_cm2_g, g.thermal_opacity)
+    );
+    assert_eq!(
+        c.atm.bond_albedo,
+        kelvin_engine::PlanetSpec::default().bond_albedo
+    );
+    let h = kelvin_planet::HostParams::default();
+    assert_eq!(
+        (c.host.flux_unit, c.host.xuv_scaling),
+        (h.sun, h.xuv_scaling)
+    );
+    assert_eq!(c.host.mass_msun, h.mass_msun);
+    assert_eq!(c.planet.core_radius, CoreRadiusRelation::default());
+    assert_eq!(c.controls, kelvin_engine::Controls::default());
+    let e = kelvin_planet::EscapeParams::default();
+    assert_eq!(
+        (c.escape.efficiency, c.escape.regime, c.escape.formula),
+        (e.efficiency, e.mode, e.formula)
+    );
+    assert_eq!(
+        c.escape.rr_requires_sonic_point_above_base,
+        e.rr_requires_sonic_point_above_base
+    );
+}
+
 #[test]
 fn preset_cr16_printed_restores_the_defaults_before_the_lineage() {
-    use kelvin_planet::atm::Guillot10Params;
     let c = Config::from_preset("cr16_printed").unwrap();
     assert_eq!(c.preset.as_deref(), Some("cr16_printed"));
     assert_eq!(c.host.flux_unit, SunUnit::Iau2015);
@@ -266,19 +302,6 @@ fn preset_cr16_printed_restores_the_defaults_before_the_lineage() {
     assert_eq!(c.atm.kappa_v_cm2_g, 4e-3);
     assert_eq!(c.atm.thermal_opacity, ThermalOpacity::Tables);
     assert_eq!(c.planet.core_radius, CoreRadiusRelation::Cr16Fits);
-    // The library types' own defaults are these printed-paper choices.
-    let g = Guillot10Params::default();
-    assert_eq!(
-        (g.bond_albedo, g.kappa_v_cm2_g, g.thermal_opacity),
-        (
-            c.atm.bond_albedo,
-            c.atm.kappa_v_cm2_g,
-            c.atm.thermal_opacity
-        )
-    );
-    assert_eq!(c.atm.tau_boundary, g.tau_boundary);
-    assert_eq!(SunUnit::default(), c.host.flux_unit);
-    assert_eq!(CoreRadiusRelation::default(), c.planet.core_radius);
     // Everything else is the defaults (CR16's printed escape among them).
     let mut d = Config {
         preset: c.preset.clone(),

@@ -9,16 +9,9 @@ use kelvin::physics::{build_run, RunSetup, SharedTables};
 use std::sync::OnceLock;
 
 /// CR16's physics as the paper prints it, on which the reference tests' tolerances were
-/// set: no albedo, MESA's κ_v = 4e-3 cm² g⁻¹, the thermal opacity from the tables, the IAU
-/// Sun, CR16 §2.1's core fits and the XUV law scaled with L_bol (docs/validation.md).
-pub const PRINTED: &[(&str, &str)] = &[
-    ("atm.bond_albedo", "0.0"),
-    ("atm.kappa_v_cm2_g", "4.0e-3"),
-    ("atm.thermal_opacity", "\"tables\""),
-    ("host.flux_unit", "\"iau2015\""),
-    ("host.xuv_scaling", "\"bolometric\""),
-    ("planet.core_radius", "\"cr16_fits\""),
-];
+/// set: the preset `cr16_printed` (no albedo, MESA's κ_v = 4e-3 cm² g⁻¹, the thermal opacity
+/// from the tables, the IAU Sun, CR16 §2.1's core fits; docs/config.md).
+pub const PRINTED: &[(&str, &str)] = &[("preset", "\"cr16_printed\"")];
 
 /// A TOML value from its literal.
 fn literal(text: &str) -> toml::Value {
