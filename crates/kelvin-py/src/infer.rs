@@ -7,7 +7,9 @@
 //! (`InferError::Unexplained`, the CLI's exit code 3) and table or engine failures are a
 //! `PhysicsError`; an output directory that cannot be written is a `RunDirError`.
 
-use crate::{guarded, table_from_dict, ConfigError, Failure, Progress};
+use crate::errors::{guarded, ConfigError, Failure};
+use crate::grid::Progress;
+use crate::keywords::table_from_dict;
 use kelvin::config::Config;
 use kelvin_infer::output::{checks_csv, format_summary, run_json, summary_json, write_run_dir};
 use kelvin_infer::posterior::{quantity_names, value};
