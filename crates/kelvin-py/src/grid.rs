@@ -66,6 +66,25 @@ pub(crate) fn grid_toml(spec: Bound<'_, PyDict>) -> PyResult<String> {
 #[derive(Default)]
 pub(crate) struct Progress(pub(crate) Arc<kelvin_infer::Progress>);
 
+/// The worker count (default: the machine's cores) and the progress counter (a fresh one when
+/// Python passed none) of a parallel call.
+pub(crate) fn jobs_and_counter(
+    py: Python<'_>,
+    jobs: Option<usize>,
+    counter: Option<Py<Progress>>,
+) -> PyResult<(usize, Py<Progress>)> {
+    let jobs = jobs.unwrap_or_else(|| {
+        std::thread::available_parallelism()
+            .map(|n| n.get())
+            .unwrap_or(1)
+    });
+    let counter = match counter {
+        Some(c) => c,
+        None => Py::new(py, Progress::default())?,
+    };
+    Ok((jobs, counter))
+}
+
 #[pymethods]
 impl Progress {
     #[new]
@@ -138,15 +157,7 @@ pub(crate) fn grid_csv(
         let text: String = spec.extract()?;
         GridSpec::from_toml_str(&text, "<grid text>").map_err(grid_failure)?
     };
-    let jobs = jobs.unwrap_or_else(|| {
-        std::thread::available_parallelism()
-            .map(|n| n.get())
-            .unwrap_or(1)
-    });
-    let counter = match counter {
-        Some(c) => c,
-        None => Py::new(py, Progress::default())?,
-    };
+    let (jobs, counter) = jobs_and_counter(py, jobs, counter)?;
     let counter = counter.get();
     let table =
         py.allow_threads(|| guarded(|| run_spec(&spec, jobs, progress, timing, shard, counter)))?;

@@ -2,7 +2,7 @@
 //! gathered into one grid table.
 
 use crate::errors::{grid_failure, guarded, ConfigError, Failure};
-use crate::grid::{rayon_pool, Progress};
+use crate::grid::{jobs_and_counter, rayon_pool, Progress};
 use crate::keywords::{dotted, normalise, set_key, table_from_dict, to_toml};
 use kelvin::config::Config;
 use kelvin::grid::{run_grid, AxisValue, GridRow, GridSpec, GridTable, RunOptions};
@@ -59,15 +59,7 @@ pub(crate) fn population_csv(
     if check_only {
         return Ok(String::new());
     }
-    let jobs = jobs.unwrap_or_else(|| {
-        std::thread::available_parallelism()
-            .map(|n| n.get())
-            .unwrap_or(1)
-    });
-    let counter = match counter {
-        Some(c) => c,
-        None => Py::new(py, Progress::default())?,
-    };
+    let (jobs, counter) = jobs_and_counter(py, jobs, counter)?;
     let counter = counter.get();
     counter.0.total.store(specs.len() as u64, Ordering::Relaxed);
     let rows = py.allow_threads(|| {
