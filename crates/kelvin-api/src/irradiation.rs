@@ -16,6 +16,10 @@ pub fn t_eq4_k4(f_bol_erg_cm2_s: f64, bond_albedo: f64) -> f64 {
     (1.0 - bond_albedo) * f_bol_erg_cm2_s / (4.0 * SIGMA_SB_CGS)
 }
 
+/// Default Bond albedo: the CR16 lineage's one constant for every planet
+/// (docs/physics-params.md §8a), what `kelvin evolve` runs.
+pub const DEFAULT_BOND_ALBEDO: f64 = 0.1;
+
 /// The irradiation of a planet: the bolometric stellar flux at its orbit (normal incidence,
 /// before albedo) and its Bond albedo, the one pair from which T_eq is formed.
 #[derive(Debug, Clone, Copy, PartialEq)]

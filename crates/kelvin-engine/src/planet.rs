@@ -5,9 +5,7 @@ use kelvin_api::constants::{AU_CGS, F_EARTH_CGS, M_EARTH_CGS, R_EARTH_CGS, YEAR_
 use kelvin_api::Composition;
 use serde::{Deserialize, Serialize};
 
-/// Default Bond albedo: the CR16 lineage's one constant for every planet
-/// (docs/physics-params.md §8a), what `kelvin evolve` runs.
-pub const DEFAULT_BOND_ALBEDO: f64 = 0.1;
+pub use kelvin_api::irradiation::DEFAULT_BOND_ALBEDO;
 
 /// How the initial envelope is set (CR16 §2.1).
 #[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize, Default)]

@@ -13,6 +13,7 @@
 #![deny(missing_docs)]
 
 pub mod cms19;
+pub mod config;
 pub mod dual;
 pub mod ideal;
 pub mod premixed;

@@ -20,6 +20,7 @@
 //! parsed when a prescription is constructed, never read from disk at run time.
 #![deny(missing_docs)]
 
+pub mod config;
 pub mod cr16;
 pub mod freedman08;
 pub mod freedman14;

@@ -12,6 +12,7 @@
 #![deny(missing_docs)]
 
 pub mod atm;
+pub mod config;
 mod contract;
 pub mod escape;
 pub mod heavy_core;

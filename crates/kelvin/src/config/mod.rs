@@ -1,6 +1,9 @@
-//! The run configuration: TOML, one section per struct, `deny_unknown_fields`, and defaults
-//! that reproduce CR16. Each section documents its keys through [`Documented`], which is the
-//! single source for `kelvin defaults` and for the unknown-key check.
+//! The run configuration: TOML, one section per struct, `deny_unknown_fields`. Each physics
+//! section is its crate's own type (`[eos]` kelvin-eos, `[kap]` kelvin-kap, `[host]`, `[atm]`,
+//! `[escape]` kelvin-planet, `[controls]` kelvin-engine), declared once with
+//! `kelvin_api::config_section!` and defaulting to that crate's parameter types; `[planet]`
+//! and `[run]` are the facade's. Each documents its keys through [`Documented`], the single
+//! source for `kelvin defaults` and for the unknown-key check.
 
 mod check;
 mod defaults;
@@ -12,13 +15,14 @@ pub use defaults::defaults_toml;
 pub use overrides::{set_dotted, split_dotted};
 pub use presets::{preset, Preset, PresetSetting, PRESETS};
 
+// The physics sections are their crates' own types.
+pub use kelvin_eos::config::EosConfig;
+pub use kelvin_kap::config::KapConfig;
+pub use kelvin_planet::config::{AtmConfig, EscapeConfig, HostConfig};
+
 use crate::suggest::nearest;
 use kelvin_api::docs::{Documented, FieldDoc};
-use kelvin_eos::{EosId, Metals};
-use kelvin_planet::{
-    CoreRadiusRelation, EfficiencyLaw, EscapeFormula, EscapeMode, EscapeModel, LuminosityModel,
-    SunUnit, ThermalOpacity, XuvHistory, XuvScaling,
-};
+use kelvin_planet::CoreRadiusRelation;
 use serde::{Deserialize, Serialize};
 use std::path::{Path, PathBuf};
 use thiserror::Error;
@@ -198,60 +202,6 @@ pub fn parse_choice<T: serde::de::DeserializeOwned>(
 }
 
 kelvin_api::config_section! {
-    /// `[eos]`: equation of state.
-    #[section = "eos"]
-    pub struct EosConfig {
-        /// equation of state: scvh95 (Saumon, Chabrier & van Horn 1995) or cms19
-        #[unit = "-"]
-        pub id: EosId = EosId::Scvh95,
-        /// helium mass fraction Y of the envelope (CR16 §2: 0.25)
-        #[unit = "1"]
-        pub y: f64 = 0.25,
-        /// metal mass fraction Z of the envelope (CR16 §2: 0.03)
-        #[unit = "1"]
-        pub z: f64 = 0.03,
-        /// how metals enter the SCvH EOS: as_helium (MESA r7623) or additive_volume
-        #[unit = "-"]
-        pub metals: Metals = Metals::AsHelium,
-        /// directory with the optional large tables (CMS19); default: $KELVIN_DATA
-        #[unit = "path"]
-        #[serde(skip_serializing_if = "Option::is_none")]
-        pub data_dir: Option<PathBuf> = None,
-        /// evaluate the EOS from a table pre-mixed for this composition (speed)
-        #[unit = "bool"]
-        pub premixed: bool = true,
-    }
-}
-
-kelvin_api::config_section! {
-    /// `[host]`: the host star.
-    #[section = "host"]
-    pub struct HostConfig {
-        /// bolometric luminosity of the host, constant in time (CR16: Sun-like)
-        #[unit = "L_sun"]
-        pub luminosity_lsun: f64 = 1.0,
-        /// host mass, for the Hill radius of the tidal factor (Erkaev et al. 2007)
-        #[unit = "M_sun"]
-        pub mass_msun: f64 = host_default().mass_msun,
-        /// XUV law scaled to the host: bolometric (times L_bol/L_sun) or solar (CR16)
-        #[unit = "-"]
-        pub xuv_scaling: XuvScaling = host_default().xuv_scaling,
-        /// the Sun behind L_sun and F_earth: iau2015 or sun5800k (the CR16 lineage's)
-        #[unit = "-"]
-        pub flux_unit: SunUnit = host_default().sun,
-        /// (B-V)_0 colour of the host, for escape.xuv = jackson12
-        #[unit = "mag"]
-        pub b_minus_v: f64 = 0.65,
-        /// bolometric luminosity history: constant (luminosity_lsun, CR16) or bhac15
-        #[unit = "-"]
-        pub luminosity_model: LuminosityModel = LuminosityModel::Constant,
-        /// stellar age when the planet's age is 0, for luminosity_model = bhac15
-        #[unit = "Myr"]
-        pub stellar_age_at_start_myr: f64 = 1.0,
-    }
-}
-
-kelvin_api::config_section! {
     /// `[run]`: what to run and where to write it.
     #[section = "run"]
     pub struct RunConfig {
@@ -270,94 +220,6 @@ kelvin_api::config_section! {
         /// checkpoint every N accepted steps and at the end (0: never), for --resume
         #[unit = "steps"]
         pub checkpoint_every_steps: usize = 50,
-    }
-}
-
-/// The defaults of the physics types a run is built from: each config default below is the
-/// physics crate's own (one set of defaults; docs/physics-params.md §8a–d for the CR16 lineage
-/// values they hold: κ_v = 1/300 cm² g⁻¹, the Rogers & Seager 2010 κ_th, A = 0.1, the 5800 K Sun,
-/// the v40 rocky cores).
-fn atm_default() -> kelvin_planet::atm::Guillot10Params {
-    kelvin_planet::atm::Guillot10Params::default()
-}
-
-fn host_default() -> kelvin_planet::HostParams {
-    kelvin_planet::HostParams::default()
-}
-
-kelvin_api::config_section! {
-    /// `[atm]`: the irradiated grey atmosphere and outer boundary (Guillot 2010 eq. 49).
-    #[section = "atm"]
-    pub struct AtmConfig {
-        /// thermal optical depth of the outer boundary (CR16 §2.2: radii at 2/3)
-        #[unit = "1"]
-        pub tau_boundary: f64 = atm_default().tau_boundary,
-        /// visible opacity kappa_v of Guillot (2010) eq. 49
-        #[unit = "cm^2 g^-1"]
-        pub kappa_v_cm2_g: f64 = atm_default().kappa_v_cm2_g,
-        /// Bond albedo A, T_eq^4 = (1 - A) F / (4 sigma)
-        #[unit = "1"]
-        pub bond_albedo: f64 = kelvin_engine::planet::DEFAULT_BOND_ALBEDO,
-        /// thermal opacity of the boundary and the atmosphere above it: rogers_seager10 or tables
-        #[unit = "-"]
-        pub thermal_opacity: ThermalOpacity = atm_default().thermal_opacity,
-    }
-}
-
-kelvin_api::config_section! {
-    /// `[kap]`: the opacity combination (MESA r7623: Freedman low-T tables blended into OPAL
-    /// GS98).
-    #[section = "kap"]
-    pub struct KapConfig {
-        /// lower edge of the low-T (Freedman) to OPAL blend (MESA: 3.80)
-        #[unit = "log10 K"]
-        pub blend_log10_t_lower: f64 = kelvin_kap::Cr16Options::default().blend_log10_t_lower,
-        /// upper edge of the blend (MESA: 3.88)
-        #[unit = "log10 K"]
-        pub blend_log10_t_upper: f64 = kelvin_kap::Cr16Options::default().blend_log10_t_upper,
-        /// Freedman table at Z != 0.02: freedman14_mesa_labels, freedman14_lodders03, unscaled
-        #[unit = "-"]
-        pub z_scaling: kelvin_kap::FreedmanZScaling = kelvin_kap::Cr16Options::default().z_scaling,
-        /// evaluate the opacity from a grid re-tabulated for this composition (speed)
-        #[unit = "bool"]
-        pub tabulated: bool = true,
-    }
-}
-
-kelvin_api::config_section! {
-    /// `[escape]`: photo-evaporation (CR16 §2.3) and the models beyond it.
-    #[section = "escape"]
-    pub struct EscapeConfig {
-        /// energy-limited heating efficiency epsilon (CR16 eq. 1: 0.1)
-        #[unit = "1"]
-        pub efficiency: f64 = 0.1,
-        /// imposed rate: lesser (CR16), energy_limited or recombination_limited
-        #[unit = "-"]
-        pub regime: EscapeMode = EscapeMode::Lesser,
-        /// host XUV history: ribas05 (Ribas et al. 2005, CR16) or a later law
-        #[unit = "-"]
-        pub xuv: XuvHistory = XuvHistory::Ribas05,
-        /// with regime = lesser, the rr-limited rate only where MC09 eq. 20 is valid
-        #[unit = "-"]
-        pub rr_requires_sonic_point_above_base: bool = true,
-        /// escape formula: cr16 (CR16 eqs. 1-3 as printed) or lineage_energy_limited
-        #[unit = "-"]
-        pub formula: EscapeFormula = EscapeFormula::Cr16,
-        /// escape model, or several joined by '+' (the largest rate is imposed)
-        #[unit = "-"]
-        pub model: EscapeModel = EscapeModel::default(),
-        /// efficiency of the cr16 energy-limited rate: constant or owen_wu17
-        #[unit = "-"]
-        pub efficiency_law: EfficiencyLaw = EfficiencyLaw::Constant,
-        /// mean molecular weight at the base of the core-powered and boil-off wind
-        #[unit = "m_H"]
-        pub core_powered_mu: f64 = 2.35,
-        /// boil-off after disc dispersal (Owen & Wu 2016) opens the track
-        #[unit = "bool"]
-        pub boil_off: bool = false,
-        /// age after which boil-off (escape.boil_off) no longer applies
-        #[unit = "Myr"]
-        pub boil_off_end_myr: f64 = 20.0,
     }
 }
 

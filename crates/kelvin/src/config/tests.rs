@@ -1,5 +1,6 @@
 //! Tests of reading, presets and defaults.
 use super::*;
+use kelvin_planet::{EscapeFormula, SunUnit, ThermalOpacity, XuvHistory};
 
 #[test]
 fn every_serialised_key_is_documented() {
