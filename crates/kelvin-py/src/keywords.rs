@@ -57,13 +57,13 @@ pub(crate) fn dotted(name: &str) -> Result<String, KeywordError> {
         return Ok(k.to_string());
     }
     let secs = sections();
-    let owners: Vec<&str> = secs
+    // A key's current name or one of its aliases (a renamed key), as the dotted current key.
+    let owners: Vec<(&str, &str)> = secs
         .iter()
-        .filter(|(_, fields)| fields.iter().any(|f| f.key == name))
-        .map(|(s, _)| *s)
+        .filter_map(|(s, fields)| fields.iter().find(|f| f.accepts(name)).map(|f| (*s, f.key)))
         .collect();
     match owners.as_slice() {
-        [s] => Ok(format!("{s}.{name}")),
+        [(s, key)] => Ok(format!("{s}.{key}")),
         [] => {
             let mut all: Vec<&str> = FLAG_KEYS.iter().map(|(f, _)| *f).collect();
             all.push("preset");
@@ -77,7 +77,7 @@ pub(crate) fn dotted(name: &str) -> Result<String, KeywordError> {
         }
         many => Err(KeywordError::Ambiguous {
             name: name.to_string(),
-            sections: many.iter().map(|s| s.to_string()).collect(),
+            sections: many.iter().map(|(s, _)| s.to_string()).collect(),
         }),
     }
 }
