@@ -444,12 +444,13 @@ fn an_interrupted_run_resumed_gives_the_uninterrupted_files_byte_for_byte() {
             .args([signal, &child.id().to_string()])
             .status();
         let status = child.wait().unwrap();
-        if status.success() {
-            // Finished before the signal: nothing to resume, and the run is the reference.
+        if status.success() || out.exists() {
+            // Finished before the signal, or killed after its directory was moved into place
+            // (whole or absent: a directory that exists is the complete run): nothing to
+            // resume, and the run is the reference.
             assert_same_files(&track_files(&out), &expected, &format!("run {i}"));
             continue;
         }
-        assert!(!out.exists(), "an interrupted run left {}", out.display());
         let o = kelvin()
             .args(["evolve", "--quiet", "--resume"])
             .arg(&out)
