@@ -128,6 +128,11 @@ impl Default for Options {
     }
 }
 
+/// The youngest age of the inference's age prior [Gyr]: 10 Myr, the start of photo-evaporation
+/// (CR16 §2.3; `controls.mass_loss_start_yr`). A planet whose age and 3σ range lie below it is
+/// refused before anything runs.
+pub const MIN_AGE_GYR: f64 = 0.01;
+
 fn positive(what: &'static str, v: f64) -> Result<(), InferError> {
     if v.is_finite() && v > 0.0 {
         Ok(())
@@ -163,6 +168,18 @@ impl Observation {
                 "--age-gyr",
                 self.age_gyr.value,
                 "older than the Universe (14 Gyr)",
+            ));
+        }
+        let t_top = self.age_gyr.value + 3.0 * self.age_gyr.err;
+        if t_top <= MIN_AGE_GYR {
+            return Err(InferError::invalid(
+                "--age-gyr",
+                self.age_gyr.value,
+                format!(
+                    "the age and its 3-sigma range (up to {t_top} Gyr) lie below 0.01 Gyr \
+                     (10 Myr), the youngest age the inference fits (photo-evaporation starts \
+                     at 10 Myr, CR16 §2.3)"
+                ),
             ));
         }
         match (self.a_au, self.flux_fearth) {

@@ -54,6 +54,17 @@ fn bad_observations_are_named() {
     let mut o = obs();
     o.age_gyr.value = 20.0;
     assert_eq!(what(o.validate().unwrap_err()), "--age-gyr");
+    // 5 ± 1 Myr: the whole 3σ range (≤ 8 Myr) lies below the 10 Myr floor of the age prior,
+    // refused before anything runs (it used to reach the pilot and panic on an empty range).
+    let mut o = obs();
+    o.age_gyr = Measured {
+        value: 0.005,
+        err: 0.001,
+    };
+    assert_eq!(what(o.validate().unwrap_err()), "--age-gyr");
+    // 5 ± 2 Myr reaches 11 Myr: accepted.
+    o.age_gyr.err = 0.002;
+    assert!(o.validate().is_ok());
     let mut o = obs();
     o.mass_mearth = None;
     o.radius_rearth.value = 6.0;

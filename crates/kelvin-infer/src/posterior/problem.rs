@@ -75,7 +75,9 @@ impl<'a> Problem<'a> {
             obs,
             opts,
             mass,
-            t_lo: (t.value - 3.0 * t.err).max(0.1 * t.value).max(0.01),
+            t_lo: (t.value - 3.0 * t.err)
+                .max(0.1 * t.value)
+                .max(crate::MIN_AGE_GYR),
             t_hi: (t.value + 3.0 * t.err).min(14.0),
             mc_lo: m_lo * (1.0 - opts.f_env_max),
             mc_hi: m_hi,
