@@ -39,7 +39,20 @@ enum Command {
     Defaults,
 }
 
+/// A closed pipe (`kelvin eos … | head`) ends the program quietly, as it ends every Unix
+/// filter: Rust starts programs with SIGPIPE ignored, so a print to a closed pipe would panic.
+#[cfg(unix)]
+fn default_sigpipe() {
+    // SAFETY: called first in `main`, before any other thread exists; SIG_DFL is a valid
+    // disposition for SIGPIPE.
+    unsafe {
+        libc::signal(libc::SIGPIPE, libc::SIG_DFL);
+    }
+}
+
 fn main() -> ExitCode {
+    #[cfg(unix)]
+    default_sigpipe();
     let cli = Cli::parse();
     let result = match cli.command {
         Command::Eos(a) => cmd_eos::run(&a),

@@ -186,3 +186,33 @@ fn eos_command_prints_the_ideal_gas_limit() {
     assert!((val("mu") - 2.326).abs() < 0.03, "{s}");
     assert!((val("grad_ad") - 2.0 / 7.0).abs() < 0.02, "{s}");
 }
+
+/// Output into a pipe whose reader is gone (`kelvin eos … | head`) ends kelvin quietly, by
+/// SIGPIPE as any Unix filter, not with a panic (exit 101 and a backtrace).
+#[cfg(unix)]
+#[test]
+fn a_closed_pipe_ends_quietly() {
+    use std::os::unix::process::ExitStatusExt;
+    let mut child = kelvin()
+        .args(["eos", "--p-bar", "1", "--t-k", "1000"])
+        .stdout(std::process::Stdio::piped())
+        .stderr(std::process::Stdio::piped())
+        .spawn()
+        .unwrap();
+    drop(child.stdout.take());
+    let out = child.wait_with_output().unwrap();
+    let err = String::from_utf8_lossy(&out.stderr);
+    assert!(!err.contains("panicked"), "{err}");
+    assert_ne!(out.status.code(), Some(101), "{err}");
+    assert!(
+        out.status.success() || out.status.signal() == Some(libc_sigpipe()),
+        "{:?}: {err}",
+        out.status
+    );
+}
+
+/// SIGPIPE's number on the platforms kelvin runs on (POSIX: 13 on Linux and macOS).
+#[cfg(unix)]
+fn libc_sigpipe() -> i32 {
+    13
+}
