@@ -24,7 +24,7 @@ pub enum PhysicsError {
     #[error("building the opacity: {0}")]
     Kap(#[from] kelvin_api::KapError),
     /// The composition is not a set of mass fractions.
-    #[error("[eos] composition: {0}")]
+    #[error("[eos] {0}")]
     Composition(#[from] kelvin_api::CompositionError),
 }
 

@@ -117,6 +117,16 @@ impl Config {
             positive,
         )?;
         require("host", "mass_msun", h.mass_msun, |v| v > 0.0, positive)?;
+        // The envelope's mass fractions: X = 1 − Y − Z ≥ 0 (the composition the EOS and
+        // opacity tables are built for).
+        if let Err(e) = kelvin_api::Composition::from_y_z(self.eos.y, self.eos.z) {
+            return Err(ConfigError::Invalid {
+                section: "eos",
+                key: "y",
+                value: format!("{} with z = {}", self.eos.y, self.eos.z),
+                reason: e.to_string(),
+            });
+        }
         let age = "must be a positive age in Gyr";
         require("run", "age_gyr", self.run.age_gyr, |v| v > 0.0, age)?;
         let a = &self.atm;

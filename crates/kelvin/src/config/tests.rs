@@ -319,3 +319,18 @@ fn preset_cr16_printed_restores_the_defaults_before_the_lineage() {
         .unwrap();
     assert_eq!((e.atm.bond_albedo, e.atm.kappa_v_cm2_g), (0.3, 4e-3));
 }
+
+/// Y + Z > 1 is no composition (X = 1 − Y − Z < 0): refused when the file is read, as an
+/// invalid `[eos]` value (exit code 2 in the CLI), not when the tables are built.
+#[test]
+fn helium_and_metals_above_one_are_refused_when_read() {
+    let text = "[planet]\nmass_mearth = 5\nf_env = 0.02\na_au = 0.1\n[eos]\ny = 0.9\nz = 0.2\n";
+    let err = Config::from_toml_str(text, "t.toml").unwrap_err();
+    assert!(
+        matches!(&err, ConfigError::Invalid { section: "eos", .. }),
+        "{err}"
+    );
+    assert!(err.to_string().contains("Y + Z = 1.1"), "{err}");
+    let ok = "[eos]\ny = 0.7\nz = 0.3\n";
+    Config::from_toml_str(ok, "t.toml").unwrap();
+}
