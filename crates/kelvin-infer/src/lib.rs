@@ -224,6 +224,13 @@ impl Options {
                 format!("f_env must be in ({lo}, 1)"),
             ));
         }
+        if self.jobs == 0 {
+            return Err(InferError::invalid(
+                "--jobs",
+                0.0,
+                "at least 1 worker thread (as for kelvin grid)",
+            ));
+        }
         if self.cores.is_empty() {
             return Err(InferError::Invalid {
                 what: "--core",

@@ -87,6 +87,12 @@ fn bad_options_are_named() {
         ..Options::default()
     };
     assert_eq!(what(o.validate().unwrap_err()), "--f-env-min");
+    // No worker threads is refused, as `kelvin grid --jobs 0` is.
+    let o = Options {
+        jobs: 0,
+        ..Options::default()
+    };
+    assert_eq!(what(o.validate().unwrap_err()), "--jobs");
     let o = Options {
         f_env_max: 1.2,
         ..Options::default()
